@@ -1,0 +1,215 @@
+"""The constraint matrices B (Section 2.2, eq. 1) and D (Section 4.1, eq. 8).
+
+Both are returned as :class:`LabelledMatrix`: a ``scipy.sparse.csc_array`` of
+``int8`` together with row and column labels that map back to the geometry of
+the :class:`~tumcheck.lattice.TriangleSpace`.
+
+**B** has one row per unoriented edge ``e = (u, v)``, ``u < v``, taken in its
+canonical orientation ``u -> v``, and one column per oriented triangle; the
+entry is ``+1`` / ``-1`` when the triangle induces / reverses that
+orientation.  The paper uses one row per *oriented* edge (``M = 2 x #edges``
+rows); the row of ``v -> u`` is exactly minus the row of ``u -> v``, and the
+boundary vector flips sign with it, so ``B_doubled x = r_doubled`` holds iff
+``B x = r`` holds.  ``doubled=True`` gives the paper's form (rows ``2e`` for
+``u -> v`` and ``2e + 1`` for ``v -> u``).  For total unimodularity the two
+forms agree as well: appending negated rows preserves TU.
+
+**D** has one row per flag (oriented triangle ``T``, side ``e`` of ``T``), id
+``3 * T + k``; its columns are first all oriented triangles (``+1`` in their
+three flag rows), then the quadrangles ``{T, S}`` in canonical order (``-1``
+in rows ``(T, e)`` and ``(S, e)``).
+
+>>> from tumcheck.lattice import TriangleSpace
+>>> space = TriangleSpace(shape=(1, 1, 1), max_edge_sq=2)
+>>> D = constraint_matrix_d(space)
+>>> D.shape, D.matrix.nnz
+((192, 448), 960)
+>>> constraint_matrix_d(space, drop_flat_folds=True).shape
+(192, 304)
+>>> constraint_matrix_b(space).shape
+(24, 64)
+>>> D.col_label(64)
+'Q0{T0[(0,0,0)->(0,0,1)->(0,1,0)] | T1[(0,0,0)->(0,1,0)->(0,0,1)]} on e0[(0,0,0)-(0,0,1)]'
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import scipy.io
+import scipy.sparse as sp
+
+from tumcheck.lattice import Quadrangles, TriangleSpace
+
+__all__ = ["LabelledMatrix", "constraint_matrix_b", "constraint_matrix_d", "build_matrix"]
+
+
+@dataclass
+class LabelledMatrix:
+    """A sparse integer matrix with geometric row and column labels.
+
+    ``kind`` is ``"B"``, ``"B2"`` (doubled B) or ``"D"``; ``quadrangles`` is set
+    for D.  Labels are computed on demand (``row_label(i)``, ``col_label(j)``)
+    so that large matrices do not carry millions of strings.
+    """
+
+    matrix: sp.csc_array
+    kind: str
+    space: TriangleSpace
+    quadrangles: Quadrangles | None = None
+    drop_flat_folds: bool = False
+    provenance: dict = field(default_factory=dict)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return tuple(self.matrix.shape)
+
+    @property
+    def n_triangle_columns(self) -> int:
+        return self.space.n_oriented
+
+    def is_triangle_column(self, col: int) -> bool:
+        return self.kind == "D" and col < self.space.n_oriented
+
+    def row_label(self, row: int) -> str:
+        row = int(row)
+        if self.kind == "D":
+            return self.space.describe_flag(row)
+        if self.kind == "B2":
+            edge, reverse = divmod(row, 2)
+            u, v = self.space.edges[edge][::-1] if reverse else self.space.edges[edge]
+            return f"{self.space.describe_point(u)}->{self.space.describe_point(v)}"
+        return self.space.describe_edge(row)
+
+    def col_label(self, col: int) -> str:
+        col = int(col)
+        n_tri = self.space.n_oriented
+        if self.kind != "D" or col < n_tri:
+            return self.space.describe_oriented(col)
+        q = col - n_tri
+        quads = self.quadrangles
+        plus = self.space.describe_oriented(quads.plus[q])
+        minus = self.space.describe_oriented(quads.minus[q])
+        return f"Q{q}{{{plus} | {minus}}} on {self.space.describe_edge(quads.edge[q])}"
+
+    def submatrix(self, rows, cols) -> np.ndarray:
+        """Dense ``int64`` submatrix at the given row and column indices."""
+        return self.matrix[np.asarray(rows)][:, np.asarray(cols)].toarray().astype(np.int64)
+
+    def format_submatrix(self, rows, cols) -> str:
+        """The submatrix as text with readable labels, one row per line."""
+        sub = self.submatrix(rows, cols)
+        lines = [f"columns: {', '.join(f'[{j}] {self.col_label(c)}' for j, c in enumerate(cols))}"]
+        for i, r in enumerate(rows):
+            entries = " ".join(f"{v:+d}" if v else " 0" for v in sub[i])
+            lines.append(f"{entries}   {self.row_label(r)}")
+        return "\n".join(lines)
+
+    def write(self, path: str | Path) -> tuple[Path, Path]:
+        """Write Matrix Market ``path`` and a labels file ``path.labels.json`` beside it."""
+        path = Path(path)
+        scipy.io.mmwrite(path, sp.coo_matrix(self.matrix), field="integer", comment=json.dumps(self.provenance))
+        labels = path.with_name(path.name + ".labels.json")
+        rows, cols = self.shape
+        labels.write_text(
+            json.dumps(
+                {
+                    "provenance": self.provenance,
+                    "rows": [self.row_label(i) for i in range(rows)],
+                    "columns": [self.col_label(j) for j in range(cols)],
+                },
+                indent=0,
+            )
+        )
+        return path, labels
+
+
+def _provenance(space: TriangleSpace, kind: str, **options) -> dict:
+    from tumcheck import __version__
+
+    return {
+        "generator": "tumcheck",
+        "version": __version__,
+        "matrix": kind,
+        "shape": list(space.shape),
+        "max_edge_sq": space.max_edge_sq,
+        **options,
+    }
+
+
+def constraint_matrix_b(space: TriangleSpace, doubled: bool = False) -> LabelledMatrix:
+    """The edge/triangle incidence matrix B of eq. (1).
+
+    Rows are the unoriented edges in canonical orientation (or, with
+    ``doubled``, both orientations of each edge), columns the oriented
+    triangles; ``B[e, T] = +1`` if ``T`` induces ``e``'s orientation, ``-1``
+    if it reverses it.
+
+    >>> from tumcheck.lattice import TriangleSpace
+    >>> B = constraint_matrix_b(TriangleSpace((1, 1, 0), 2))
+    >>> B.matrix.toarray()[:, :2].T.tolist()
+    [[1, -1, 0, 1, 0, 0], [-1, 1, 0, -1, 0, 0]]
+    """
+    n_or = space.n_oriented
+    edges = np.repeat(space.triangle_edges, 2, axis=0)  # row T = sides of T // 2
+    signs = space.side_signs()
+    order = np.argsort(edges, axis=1, kind="stable")
+    rows = np.take_along_axis(edges, order, axis=1).ravel()
+    data = np.take_along_axis(signs, order, axis=1).ravel().astype(np.int8)
+    n_rows = space.n_edges
+    if doubled:
+        rows = np.stack([2 * rows, 2 * rows + 1], axis=1).ravel()
+        data = np.stack([data, -data], axis=1).ravel()
+        n_rows *= 2
+    per_col = 6 if doubled else 3
+    indptr = np.arange(0, per_col * n_or + 1, per_col, dtype=np.int64)
+    matrix = sp.csc_array((data, rows, indptr), shape=(n_rows, n_or))
+    kind = "B2" if doubled else "B"
+    return LabelledMatrix(matrix, kind, space, provenance=_provenance(space, "B", doubled=bool(doubled)))
+
+
+def constraint_matrix_d(space: TriangleSpace, drop_flat_folds: bool = False) -> LabelledMatrix:
+    """The flag/(triangle + quadrangle) incidence matrix D of eq. (8).
+
+    Triangle column ``T`` has ``+1`` in rows ``3T, 3T+1, 3T+2``; quadrangle
+    column ``{T, S}`` on edge ``e`` has ``-1`` in rows ``(T, e)`` and ``(S, e)``.
+    """
+    quads = space.quadrangles(drop_flat_folds=drop_flat_folds)
+    n_or = space.n_oriented
+    n_rows = 3 * n_or
+    a, b = quads.plus_flag, quads.minus_flag
+    quad_rows = np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1).ravel()
+    indices = np.concatenate([np.arange(n_rows, dtype=np.int64), quad_rows])
+    data = np.concatenate([np.ones(n_rows, dtype=np.int8), -np.ones(2 * quads.size, dtype=np.int8)])
+    indptr = np.concatenate(
+        [np.arange(0, n_rows, 3, dtype=np.int64), n_rows + 2 * np.arange(quads.size + 1, dtype=np.int64)]
+    )
+    matrix = sp.csc_array((data, indices, indptr), shape=(n_rows, n_or + quads.size))
+    return LabelledMatrix(
+        matrix,
+        "D",
+        space,
+        quadrangles=quads,
+        drop_flat_folds=drop_flat_folds,
+        provenance=_provenance(space, "D", drop_flat_folds=bool(drop_flat_folds)),
+    )
+
+
+def build_matrix(
+    shape: tuple[int, int, int],
+    max_edge_sq: int,
+    matrix: Literal["B", "D"] = "D",
+    drop_flat_folds: bool = False,
+    doubled: bool = False,
+) -> LabelledMatrix:
+    """Build B or D of ``TriangleSpace(shape, max_edge_sq)`` (the generator's one entry point)."""
+    space = TriangleSpace(shape=tuple(shape), max_edge_sq=max_edge_sq)
+    if matrix == "D":
+        return constraint_matrix_d(space, drop_flat_folds=drop_flat_folds)
+    if matrix == "B":
+        return constraint_matrix_b(space, doubled=doubled)
+    raise ValueError(f"unknown matrix {matrix!r}: expected 'B' or 'D'")
