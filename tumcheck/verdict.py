@@ -1,0 +1,134 @@
+"""What every TU checker takes and returns.
+
+Checkers accept any integer matrix -- a ``scipy.sparse`` matrix or array, a
+numpy array, a nested list, a :class:`~tumcheck.matrices.LabelledMatrix`, or
+the path of a Matrix Market file -- through :func:`as_integer_matrix`, and
+return a :class:`TUVerdict`:
+
+* ``"NOT TU"`` with a :class:`Submatrix` certificate whose exact determinant is
+  not in {-1, 0, 1} (or a single entry outside {-1, 0, 1}),
+* ``"TU"`` with the statement of what proves it (``proof``),
+* ``"UNDECIDED"`` with what was searched (``stats``), e.g. "no violator up to
+  size k".
+
+>>> v = TUVerdict("NOT TU", "det", certificate=Submatrix((0, 1), (0, 1), ((1, 1), (-1, 1)), 2))
+>>> v.is_tu, v.certificate.determinant
+(False, 2)
+>>> as_integer_matrix([[1, 0], [2, -1]]).toarray().tolist()
+[[1, 0], [2, -1]]
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import scipy.io
+import scipy.sparse as sp
+
+from tumcheck.errors import InputError
+
+__all__ = ["Submatrix", "TUVerdict", "as_integer_matrix", "file_sha256"]
+
+Verdict = Literal["NOT TU", "TU", "UNDECIDED"]
+
+
+@dataclass(frozen=True)
+class Submatrix:
+    """A square submatrix: row and column indices into the full matrix, its entries, its exact determinant."""
+
+    rows: tuple[int, ...]
+    cols: tuple[int, ...]
+    entries: tuple[tuple[int, ...], ...]
+    determinant: int | None = None
+
+    @property
+    def size(self) -> int:
+        return len(self.rows)
+
+    @property
+    def row_sums(self) -> list[int]:
+        return [sum(r) for r in self.entries]
+
+    @property
+    def col_sums(self) -> list[int]:
+        return [sum(c) for c in zip(*self.entries, strict=True)] if self.entries else []
+
+    @property
+    def total(self) -> int:
+        return sum(self.row_sums)
+
+
+@dataclass
+class TUVerdict:
+    """The result of a TU check, in the manner of ``scipy.optimize.OptimizeResult``.
+
+    ``verdict`` is ``"NOT TU"``, ``"TU"`` or ``"UNDECIDED"``; ``method`` names
+    the checker; ``certificate`` backs a ``"NOT TU"``; ``proof`` says what backs
+    a ``"TU"``; ``max_size`` is the submatrix size bound searched (if any);
+    ``stats`` holds search statistics; ``message`` is a one-line summary.
+    """
+
+    verdict: Verdict
+    method: str
+    certificate: Submatrix | None = None
+    proof: str | None = None
+    max_size: int | None = None
+    stats: dict[str, Any] = field(default_factory=dict)
+    message: str = ""
+
+    @property
+    def is_tu(self) -> bool | None:
+        return {"TU": True, "NOT TU": False}.get(self.verdict)
+
+
+def file_sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def as_integer_matrix(matrix: Any) -> sp.csc_array:
+    """Coerce ``matrix`` to an ``int64`` ``scipy.sparse.csc_array``, or raise :class:`InputError`.
+
+    Accepts a LabelledMatrix, a scipy.sparse matrix or array, a numpy array or
+    nested list, or a path to a Matrix Market file.  Non-integer entries and
+    non-2-D shapes are rejected with a message naming the problem.
+    """
+    if hasattr(matrix, "matrix") and hasattr(matrix, "row_label"):
+        matrix = matrix.matrix
+    if isinstance(matrix, str | Path):
+        path = Path(matrix)
+        if not path.exists():
+            raise InputError(f"matrix file {path} does not exist")
+        try:
+            matrix = scipy.io.mmread(path)
+        except Exception as exc:  # scipy raises several types for malformed files
+            raise InputError(f"matrix file {path} is not valid Matrix Market: {exc}") from None
+    if sp.issparse(matrix):
+        csc = sp.csc_array(matrix)
+        values = csc.data
+    else:
+        try:
+            dense = np.asarray(matrix)
+        except ValueError as exc:
+            raise InputError(f"matrix is not rectangular: {exc}") from None
+        if dense.ndim != 2:
+            raise InputError(f"matrix must be 2-D, got shape {dense.shape}")
+        if dense.dtype == object or not np.issubdtype(dense.dtype, np.number):
+            raise InputError(f"matrix entries must be numbers, got dtype {dense.dtype}")
+        csc = sp.csc_array(dense)
+        values = csc.data
+    if np.iscomplexobj(values):
+        raise InputError("matrix has complex entries")
+    if values.size and not np.issubdtype(values.dtype, np.integer):
+        bad = np.flatnonzero(values != np.round(values))
+        if bad.size:
+            coo = sp.coo_array(csc)
+            i = int(np.flatnonzero(coo.data != np.round(coo.data))[0])
+            raise InputError(f"matrix entry ({coo.row[i]}, {coo.col[i]}) = {coo.data[i]!r} is not an integer")
+    out = sp.csc_array(csc, dtype=np.int64)
+    out.eliminate_zeros()
+    out.sort_indices()
+    return out
