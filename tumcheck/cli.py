@@ -57,8 +57,20 @@ def _run_build(args) -> int:
     return 0
 
 
+# -------------------------------------------------------------- reproduce
+# Each reproduction target registers ``_add_reproduce_<name>(targets)`` in this list.
+_REPRODUCE_TARGETS: list = []
+
+
+def _add_reproduce(sub) -> None:
+    p = sub.add_parser("reproduce", help="reproduce a result of the paper into an output folder")
+    targets = p.add_subparsers(dest="target", required=True)
+    for add in _REPRODUCE_TARGETS:
+        add(targets)
+
+
 # ------------------------------------------------------------------- main
-_COMMANDS = [_add_build]
+_COMMANDS = [_add_build, _add_reproduce]
 
 
 def build_parser() -> argparse.ArgumentParser:
