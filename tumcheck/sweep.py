@@ -1,0 +1,683 @@
+"""Sweeps: many independent tasks mapped to results on dask.distributed, stored so that they resume.
+
+A *sweep* is a list of **task specifications** -- plain data (dicts of
+``str``, ``int``, ``float``, ``bool``, ``None``, lists and dicts), the
+parameters of one task plus its own ``seed`` -- and a **task function** that
+maps one specification to one result (a dict of plain data).
+:func:`run_sweep` maps the specifications to results on a Dask cluster
+(Dask's *futures* interface, https://distributed.dask.org/en/stable/client.html):
+
+* by default on a ``LocalCluster`` of worker processes on this machine
+  (``processes=True, threads_per_worker=1``: the tasks are CPU bound and
+  release no GIL, so one single-threaded process per core);
+* ``scheduler="tcp://HOST:PORT"`` uses an existing cluster (its workers need
+  tumcheck installed, since task functions travel by reference);
+* ``client=`` uses a ``distributed.Client`` the caller already holds.
+
+**The store.**  Each finished task is appended at once (written, flushed and
+fsync-ed) as one line of ``results.jsonl`` in the output folder, keyed by
+:func:`spec_key`, the SHA-256 of the spec's canonical JSON.  A record is::
+
+    {"key": ..., "spec": {...}, "status": "done" | "failed",
+     "result": {...} | null, "error": null | {"type", "message", "traceback"},
+     "timing": {"seconds", "started", "worker", ...}}
+
+Everything that varies from run to run (wall times, the worker that ran the
+task, and the result keys named in ``timing_keys``) lives in ``timing``; all
+other fields depend only on the spec, so two runs of a sweep give the same
+records modulo ``timing`` whatever the number of workers or the order of
+completion.  JSON Lines rather than Parquet because results arrive one at a
+time and must be durable at once: appending a line is atomic enough (a torn
+last line from a crash is detected and skipped), whereas Parquet files are
+written whole, so one task per row would mean one file per task or rewriting
+the file; and results are nested, ragged dicts (certificates, fraction lists)
+that fit no fixed Arrow schema.  For analysis, ``pyarrow.json.read_json``
+reads the store directly.  ``sweep.json`` beside it names the task function,
+so that a folder never mixes two sweeps.
+
+**Resume.**  Re-running a sweep into the same folder skips every spec whose
+key already has a ``done`` record; failed tasks are tried again.
+
+**Seeds.**  Determinism is the task's business -- it must draw its random
+numbers from ``spec["seed"]`` only -- and :func:`task_seed` derives a task's
+seed from its parameters and a base seed, so seeds do not depend on the
+position of a spec in the list either.  As a safety net the runner also
+seeds Python's and numpy's global generators from ``spec["seed"]`` before the
+task runs.
+
+**Faults.**  A task that raises is recorded with its error and the sweep goes
+on.  A worker process that dies takes only its running tasks with it: the
+scheduler reruns them elsewhere (up to ``distributed.scheduler.allowed-failures``
+deaths per task, then the task is recorded as failed with ``KilledWorker``).
+
+Built-in sweeps (:func:`phase_table_sweep`, :func:`hunt_sweep`,
+:func:`search_sweep`) turn plain parameters into a :class:`Sweep`: its spec
+list, its task function and its timing keys.
+
+Example
+-------
+>>> import tempfile
+>>> specs = seeded_specs([{"draws": n} for n in (1, 2, 3)], base_seed=7)
+>>> with tempfile.TemporaryDirectory() as out:
+...     first = run_sweep(example_task, specs, out, workers=1, progress=False)
+...     again = run_sweep(example_task, specs, out, workers=1, progress=False)
+...     records = load_results(out)
+>>> first.done, first.failed, again.done, again.skipped
+(3, 0, 0, 3)
+>>> sorted(r["result"]["total"] == example_task(r["spec"])["total"] for r in records.values())
+[True, True, True]
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import hashlib
+import json
+import logging
+import math
+import os
+import random
+import socket
+import sys
+import time
+import traceback
+from collections.abc import Callable, Collection, Iterable, Iterator
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tumcheck.errors import InputError
+
+__all__ = [
+    "SweepSummary",
+    "run_sweep",
+    "load_results",
+    "spec_key",
+    "canonical_spec",
+    "task_seed",
+    "seeded_specs",
+    "to_plain",
+    "example_task",
+    "STORE_NAME",
+    "MANIFEST_NAME",
+]
+
+STORE_NAME = "results.jsonl"
+MANIFEST_NAME = "sweep.json"
+_LOCK_NAME = ".sweep.lock"
+_FORMAT = "tumcheck-sweep/1"
+_TRACEBACK_CHARS = 4000
+
+
+# ------------------------------------------------------------ plain data
+def to_plain(value: Any, path: str = "result") -> Any:
+    """``value`` as JSON-ready plain data, or ``TypeError`` naming the offending item.
+
+    numpy scalars and arrays become Python numbers and lists, tuples and sets
+    lists (sets sorted), ``Fraction`` its exact string ``"p/q"``, ``Path`` a
+    string, a dataclass the dict of its fields; non-finite floats become the
+    strings ``"nan"``, ``"inf"``, ``"-inf"`` (strict JSON has no such numbers).
+    Dict keys must be strings (integer keys are turned into strings).
+
+    >>> to_plain({"det": np.int64(-2), "x": np.array([0.5, 1.0]), "v": Fraction(1, 3), "k": (1, 2)})
+    {'det': -2, 'x': [0.5, 1.0], 'v': '1/3', 'k': [1, 2]}
+    >>> to_plain({"f": open})
+    Traceback (most recent call last):
+    ...
+    TypeError: result['f'] of type builtin_function_or_method is not plain data
+    """
+    if value is None or isinstance(value, bool | str):
+        return value
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, float):
+        return value if math.isfinite(value) else repr(value)
+    if isinstance(value, np.generic):
+        return to_plain(value.item(), path)
+    if isinstance(value, np.ndarray):
+        return to_plain(value.tolist(), path)
+    if isinstance(value, Fraction):
+        return str(value)
+    if isinstance(value, Path):
+        return str(value)
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if isinstance(k, int | np.integer) and not isinstance(k, bool):
+                k = str(int(k))
+            if not isinstance(k, str):
+                raise TypeError(f"{path} has a key {k!r} of type {type(k).__name__}; keys must be strings")
+            out[k] = to_plain(v, f"{path}[{k!r}]")
+        return out
+    if isinstance(value, list | tuple):
+        return [to_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, set | frozenset):
+        return [to_plain(v, f"{path}[{i}]") for i, v in enumerate(sorted(value))]
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: to_plain(getattr(value, f.name), f"{path}.{f.name}") for f in dataclasses.fields(value)}
+    raise TypeError(f"{path} of type {type(value).__name__} is not plain data")
+
+
+def _check_spec_data(value: Any, path: str) -> Any:
+    """A spec's plain data, strictly: no conversion beyond numpy scalars and tuples."""
+    if value is None or isinstance(value, bool | str):
+        return value
+    if isinstance(value, int | np.integer):
+        return int(value)
+    if isinstance(value, float | np.floating):
+        if not math.isfinite(value):
+            raise InputError(f"{path} = {value!r} is not a finite number")
+        return float(value)
+    if isinstance(value, list | tuple):
+        return [_check_spec_data(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, dict):
+        for k in value:
+            if not isinstance(k, str):
+                raise InputError(f"{path} has a key {k!r} of type {type(k).__name__}; keys must be strings")
+        return {k: _check_spec_data(v, f"{path}[{k!r}]") for k, v in value.items()}
+    raise InputError(
+        f"{path} of type {type(value).__name__} is not plain data (str, int, float, bool, None, list, dict)"
+    )
+
+
+def canonical_spec(spec: dict, name: str = "spec") -> str:
+    """The canonical JSON text of a task spec: sorted keys, no spaces, tuples as lists.
+
+    Raises :class:`InputError` naming the offending item if ``spec`` is not a
+    dict of plain data.
+
+    >>> canonical_spec({"seed": 3, "shape": (1, 1, 0)})
+    '{"seed":3,"shape":[1,1,0]}'
+    """
+    if not isinstance(spec, dict):
+        raise InputError(f"{name} is a {type(spec).__name__}, not a dict")
+    plain = _check_spec_data(spec, name)
+    return json.dumps(plain, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def spec_key(spec: dict) -> str:
+    """The store key of a task spec: the first 32 hex digits of SHA-256 of :func:`canonical_spec`.
+
+    It depends only on the spec's content, not on key order:
+
+    >>> spec_key({"a": 1, "b": [2, 3]}) == spec_key({"b": (2, 3), "a": 1})
+    True
+    >>> spec_key({"a": 1})
+    '015abd7f5cc57a2dd94b7590f04ad808'
+    """
+    return _key_of_canonical(canonical_spec(spec))
+
+
+def _key_of_canonical(text: str) -> str:
+    return hashlib.sha256(text.encode("ascii")).hexdigest()[:32]
+
+
+def task_seed(params: dict, base_seed: int) -> int:
+    """A task's seed in ``[0, 2**32)``, derived from its parameters and a base seed.
+
+    The seed is a hash of ``(base_seed, params)``, so it does not depend on
+    where the task stands in the sweep, and different tasks get unrelated seeds.
+
+    >>> task_seed({"n": 1}, 0) == task_seed({"n": 1}, 0), task_seed({"n": 1}, 0) == task_seed({"n": 2}, 0)
+    (True, False)
+    """
+    if isinstance(base_seed, bool) or not isinstance(base_seed, int | np.integer):
+        raise InputError(f"base seed {base_seed!r} must be an integer")
+    text = canonical_spec({"base_seed": int(base_seed), "params": params}, "params")
+    return int(hashlib.sha256(text.encode("ascii")).hexdigest()[:8], 16)
+
+
+def seeded_specs(params_list: Iterable[dict], base_seed: int) -> list[dict]:
+    """Each parameter dict with its own ``"seed"`` from :func:`task_seed` added.
+
+    >>> [sorted(s) for s in seeded_specs([{"n": 1}, {"n": 2}], base_seed=0)]
+    [['n', 'seed'], ['n', 'seed']]
+    """
+    out = []
+    for i, params in enumerate(params_list):
+        if not isinstance(params, dict):
+            raise InputError(f"task parameters #{i} are a {type(params).__name__}, not a dict")
+        if "seed" in params:
+            raise InputError(f"task parameters #{i} already have a 'seed'")
+        out.append({**params, "seed": task_seed(params, base_seed)})
+    return out
+
+
+# ----------------------------------------------------------- the example
+def example_task(spec: dict) -> dict:
+    """A small task function for trying out sweeps: seeded draws, optional sleep and failure.
+
+    Draws ``spec["draws"]`` integers in ``[0, 1000)`` from
+    ``numpy.random.default_rng(spec["seed"])`` and returns them with their
+    total; sleeps ``spec.get("sleep", 0)`` seconds first (to stand for real
+    work) and raises ``ValueError`` if ``spec.get("fail")`` is true.
+
+    >>> example_task({"draws": 3, "seed": 1})
+    {'draws': [473, 511, 755], 'total': 1739}
+    """
+    if spec.get("sleep"):
+        time.sleep(float(spec["sleep"]))
+    if spec.get("fail"):
+        raise ValueError(f"task asked to fail (draws={spec.get('draws')})")
+    draws = np.random.default_rng(spec["seed"]).integers(0, 1000, size=int(spec["draws"]))
+    return {"draws": draws.tolist(), "total": int(draws.sum())}
+
+
+# --------------------------------------------------------- on the worker
+def _task_name(task_function: Callable) -> str:
+    module = getattr(task_function, "__module__", None) or "?"
+    name = getattr(task_function, "__qualname__", None) or type(task_function).__name__
+    return f"{module}:{name}"
+
+
+def _seed_globals(spec: dict) -> None:
+    seed = spec.get("seed")
+    if isinstance(seed, int) and not isinstance(seed, bool):
+        random.seed(seed)
+        np.random.seed(seed % 2**32)
+
+
+def _run_task(canonical: str, task_function: Callable, timing_keys: tuple[str, ...]) -> str:
+    """Run one task on a worker and return its store record as one JSON line.
+
+    The record is serialized here, on the worker, so that a result that is not
+    plain data is recorded as that task's failure, and only text travels back.
+    """
+    spec = json.loads(canonical)
+    started = time.time()
+    clock = time.perf_counter()
+    timing: dict[str, Any] = {}
+    try:
+        _seed_globals(spec)
+        result = task_function(spec)
+        if isinstance(result, dict):
+            timing.update({k: result[k] for k in timing_keys if k in result})
+            result = {k: v for k, v in result.items() if k not in timing_keys}
+        record = {"status": "done", "result": to_plain(result), "error": None}
+    except Exception as exc:  # a failing task is data, not a reason to stop the sweep
+        record = {"status": "failed", "result": None, "error": _error_dict(exc)}
+    timing.update(seconds=time.perf_counter() - clock, started=started, worker=f"{socket.gethostname()}:{os.getpid()}")
+    try:
+        timing = to_plain(timing, "timing")
+    except TypeError as exc:
+        record = {"status": "failed", "result": None, "error": _error_dict(exc)}
+        timing = {k: timing[k] for k in ("seconds", "started", "worker")}
+    return _record_line(_key_of_canonical(canonical), spec, timing=timing, **record)
+
+
+def _error_dict(exc: BaseException) -> dict:
+    text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    return {"type": type(exc).__name__, "message": str(exc), "traceback": text[-_TRACEBACK_CHARS:]}
+
+
+def _record_line(key: str, spec: dict, *, status: str, result: Any, error: dict | None, timing: dict) -> str:
+    record = {"key": key, "spec": spec, "status": status, "result": result, "error": error, "timing": timing}
+    return json.dumps(record, sort_keys=True, separators=(",", ":"), allow_nan=False) + "\n"
+
+
+# ----------------------------------------------------------------- store
+def load_results(out_dir: str | Path) -> dict[str, dict]:
+    """The records of a sweep's store, by key: the last ``done`` record of each key, else its last record.
+
+    Torn or unreadable lines (an interrupted write) are skipped.
+    """
+    return _read_store(Path(out_dir) / STORE_NAME)[0]
+
+
+def _read_store(path: Path) -> tuple[dict[str, dict], int]:
+    records: dict[str, dict] = {}
+    unreadable = 0
+    if not path.exists():
+        return records, 0
+    with path.open("r", encoding="ascii", errors="replace") as handle:
+        for line in handle:
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+                key, status = record["key"], record["status"]
+            except (ValueError, KeyError, TypeError):
+                unreadable += 1
+                continue
+            previous = records.get(key)
+            if previous is None or status == "done" or previous["status"] != "done":
+                records[key] = record
+    return records, unreadable
+
+
+class _Store:
+    """The append-only results file of one output folder, locked while a sweep writes to it."""
+
+    def __init__(self, out_dir: Path, task: str):
+        self.out_dir = out_dir
+        self.path = out_dir / STORE_NAME
+        out_dir.mkdir(parents=True, exist_ok=True)
+        self._lock = (out_dir / _LOCK_NAME).open("a")
+        try:
+            import fcntl
+
+            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except ImportError:  # no advisory locks on this platform: go without
+            pass
+        except OSError:
+            self._lock.close()
+            raise InputError(f"output folder {out_dir} is in use by another running sweep") from None
+        try:
+            self._check_manifest(task)
+            self.records, self.unreadable = _read_store(self.path)
+            self._file = self.path.open("a", encoding="ascii")
+            if self.path.stat().st_size and not self.path.read_bytes().endswith(b"\n"):
+                self._file.write("\n")  # end a torn last line so the next record starts clean
+        except BaseException:
+            self._lock.close()
+            raise
+
+    def _check_manifest(self, task: str) -> None:
+        from tumcheck import __version__
+
+        manifest = self.out_dir / MANIFEST_NAME
+        if manifest.exists():
+            try:
+                existing = json.loads(manifest.read_text())
+            except ValueError:
+                raise InputError(f"{manifest} is not valid JSON") from None
+            if existing.get("task") != task:
+                raise InputError(
+                    f"output folder {self.out_dir} holds results of task {existing.get('task')}, not {task}"
+                )
+        else:
+            manifest.write_text(json.dumps({"format": _FORMAT, "task": task, "tumcheck": __version__}, indent=1))
+
+    def append(self, line: str) -> None:
+        self._file.write(line)
+        self._file.flush()
+        os.fsync(self._file.fileno())
+
+    def close(self) -> None:
+        self._file.close()
+        self._lock.close()
+
+
+# ------------------------------------------------------------ the runner
+@dataclass
+class SweepSummary:
+    """What a sweep did, in the manner of ``scipy.optimize.OptimizeResult``.
+
+    ``status`` is ``"complete"`` (every task has a record of this run or an
+    earlier one), ``"time_limit"`` (stopped waiting; ``pending`` tasks left) or
+    ``"interrupted"``.  ``done`` / ``failed`` count the tasks finished in this
+    run, ``skipped`` the ones already done in the store, ``duplicates`` the
+    specs that repeated an earlier spec of the list.  ``task_seconds`` is the
+    sum of the tasks' own wall times; ``bytes_sent`` / ``bytes_received`` the
+    payloads moved (spec text out, record text back).  ``failures`` lists
+    ``{"key", "spec", "type", "message"}`` of each failed task.
+    """
+
+    status: str
+    message: str
+    total: int
+    done: int
+    skipped: int
+    failed: int
+    pending: int
+    duplicates: int
+    out_dir: Path
+    workers: int
+    seconds: float
+    task_seconds: float
+    bytes_sent: int
+    bytes_received: int
+    failures: list[dict] = field(default_factory=list)
+    unreadable_lines: int = 0
+
+    @property
+    def success(self) -> bool:
+        return self.status == "complete" and self.failed == 0
+
+    @property
+    def store(self) -> Path:
+        return self.out_dir / STORE_NAME
+
+    def results(self) -> dict[str, dict]:
+        """The store's records by key (see :func:`load_results`)."""
+        return load_results(self.out_dir)
+
+
+def _default_workers() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _check_connection(workers: int | None, scheduler: str | None, client) -> None:
+    if sum(x is not None for x in (workers, scheduler, client)) > 1:
+        raise InputError("give at most one of workers (a local cluster), scheduler (an address) and client")
+    if scheduler is not None and (not isinstance(scheduler, str) or "://" not in scheduler):
+        raise InputError(f"scheduler address {scheduler!r} must look like tcp://HOST:PORT")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError(f"workers={workers!r} must be a positive integer")
+
+
+@contextlib.contextmanager
+def _connect(workers: int | None, scheduler: str | None, client) -> Iterator[Any]:
+    """The Client to run on: the caller's, one to ``scheduler``, or one to a new LocalCluster (closed after)."""
+    _check_connection(workers, scheduler, client)
+    if client is not None:
+        yield client
+        return
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        with Client(scheduler, timeout="10s", set_as_default=False) as remote:
+            yield remote
+        return
+    cluster = LocalCluster(
+        n_workers=workers or _default_workers(),
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=":0",
+        silence_logs=logging.ERROR,
+    )
+    try:
+        with Client(cluster, set_as_default=False) as local:
+            yield local
+    finally:
+        cluster.close()
+
+
+def run_sweep(
+    task_function: Callable[[dict], Any],
+    specs: Iterable[dict],
+    out_dir: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client=None,
+    progress: bool = True,
+    timing_keys: Collection[str] = (),
+    time_limit: float | None = None,
+    name: str | None = None,
+) -> SweepSummary:
+    """Map ``task_function`` over ``specs`` on dask.distributed, storing each result in ``out_dir`` as it finishes.
+
+    Parameters
+    ----------
+    task_function : callable
+        ``task_function(spec) -> result``, importable on the workers (a
+        module-level function); ``result`` is plain data (see :func:`to_plain`).
+    specs : iterable of dict
+        The task specifications, plain data, each with its own seed if the
+        task is random.  Repeated specs run once.
+    out_dir : path
+        The output folder; its ``results.jsonl`` is read first, and tasks with
+        a ``done`` record are skipped (resume).
+    workers : int, optional
+        Size of the LocalCluster started for this sweep (default: the cores
+        available); ignored together with ``scheduler`` or ``client``.
+    scheduler : str, optional
+        Address ``tcp://HOST:PORT`` of an existing Dask scheduler to use.
+    client : distributed.Client, optional
+        A client to use (not closed afterwards).
+    progress : bool
+        A tqdm bar over tasks on stderr.
+    timing_keys : collection of str
+        Top-level result keys that hold timings; they are stored under
+        ``timing`` with the task's own wall time, apart from the result.
+    time_limit : float, optional
+        Seconds to wait for results; the tasks left are cancelled and counted
+        as ``pending`` (they run on resume).
+    name : str, optional
+        The sweep's name for the progress bar and the message.
+
+    Returns
+    -------
+    SweepSummary
+    """
+    started = time.perf_counter()
+    out_dir = Path(out_dir)
+    task = _task_name(task_function)
+    name = name or getattr(task_function, "__name__", "sweep")
+    timing_keys = tuple(timing_keys)
+    _check_connection(workers, scheduler, client)
+    if time_limit is not None and not time_limit > 0:
+        raise InputError(f"time_limit={time_limit!r} must be positive seconds (or None)")
+    unique: dict[str, str] = {}
+    duplicates = 0
+    for i, spec in enumerate(specs):
+        text = canonical_spec(spec, f"spec #{i}")
+        key = _key_of_canonical(text)
+        if key in unique:
+            duplicates += 1
+        else:
+            unique[key] = text
+    store = _Store(out_dir, task)
+    try:
+        todo = {k: t for k, t in unique.items() if store.records.get(k, {}).get("status") != "done"}
+        skipped = len(unique) - len(todo)
+        counts = {"done": 0, "failed": 0}
+        failures: list[dict] = []
+        totals = {"task_seconds": 0.0, "sent": 0, "received": 0}
+        status = "complete"
+        n_workers = 0
+        bar = _progress_bar(progress, len(unique), skipped, name)
+        try:
+            if todo:
+                with _connect(workers, scheduler, client) as dask_client:
+                    n_workers = len(dask_client.scheduler_info().get("workers", {}))
+                    status = _map_and_store(
+                        dask_client, task_function, todo, timing_keys, time_limit, store, bar, counts, failures, totals
+                    )
+        except KeyboardInterrupt:
+            status = "interrupted"
+        finally:
+            bar.close()
+    finally:
+        store.close()
+    pending = len(todo) - counts["done"] - counts["failed"]
+    summary = SweepSummary(
+        status=status,
+        message="",
+        total=len(unique),
+        done=counts["done"],
+        skipped=skipped,
+        failed=counts["failed"],
+        pending=pending,
+        duplicates=duplicates,
+        out_dir=out_dir,
+        workers=n_workers,
+        seconds=time.perf_counter() - started,
+        task_seconds=totals["task_seconds"],
+        bytes_sent=totals["sent"],
+        bytes_received=totals["received"],
+        failures=failures,
+        unreadable_lines=store.unreadable,
+    )
+    summary.message = _message(name, summary)
+    if status == "interrupted":
+        raise KeyboardInterrupt(summary.message)
+    return summary
+
+
+def _progress_bar(progress: bool, total: int, initial: int, name: str):
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, initial=initial, desc=f"sweep {name}", unit="task", disable=not progress, file=sys.stderr)
+
+
+def _map_and_store(client, task_function, todo, timing_keys, time_limit, store, bar, counts, failures, totals) -> str:
+    """Submit the tasks, then write each record as its future completes; return the sweep status."""
+    from distributed import TimeoutError as DaskTimeoutError
+    from distributed import as_completed
+
+    token = os.urandom(4).hex()  # fresh Dask keys per run: a rerun never picks up a stale result
+    keys = list(todo)
+    futures = client.map(
+        _run_task,
+        [todo[k] for k in keys],
+        key=[f"sweep-{k}-{token}" for k in keys],
+        task_function=task_function,
+        timing_keys=timing_keys,
+        pure=False,
+    )
+    by_dask_key = {f.key: k for f, k in zip(futures, keys, strict=True)}
+    remaining = set(futures)
+    try:
+        for future in as_completed(futures, loop=client.loop, timeout=time_limit):
+            key = by_dask_key[future.key]
+            try:
+                line = future.result()
+            except Exception as exc:  # the task never returned: KilledWorker, cancelled, lost scheduler
+                line = _record_line(
+                    key,
+                    json.loads(todo[key]),
+                    status="failed",
+                    result=None,
+                    error=_error_dict(exc),
+                    timing={},
+                )
+            remaining.discard(future)
+            future.release()
+            store.append(line)
+            record = json.loads(line)
+            counts[record["status"]] += 1
+            totals["task_seconds"] += record["timing"].get("seconds", 0.0)
+            totals["sent"] += len(todo[key])
+            totals["received"] += len(line)
+            if record["status"] == "failed":
+                error = record["error"]
+                failures.append(
+                    {"key": key, "spec": record["spec"], "type": error["type"], "message": error["message"]}
+                )
+            bar.update(1)
+            if counts["failed"]:
+                bar.set_postfix(failed=counts["failed"], refresh=False)
+    except DaskTimeoutError:
+        client.cancel(list(remaining))
+        return "time_limit"
+    except BaseException:
+        client.cancel(list(remaining))
+        raise
+    return "complete"
+
+
+def _message(name: str, s: SweepSummary) -> str:
+    parts = [f"{s.done} done", f"{s.skipped} skipped", f"{s.failed} failed"]
+    if s.pending:
+        parts.append(f"{s.pending} pending")
+    head = f"sweep {name}: {s.total} tasks: " + ", ".join(parts)
+    tail = f" in {s.seconds:.1f} s on {s.workers} workers; results in {s.store}"
+    notes = {
+        "time_limit": " (stopped at the time limit; rerun to resume)",
+        "interrupted": " (interrupted; rerun to resume)",
+    }
+    extra = notes.get(s.status, "")
+    if s.duplicates:
+        extra += f"; {s.duplicates} repeated specs ran once"
+    if s.unreadable_lines:
+        extra += f"; {s.unreadable_lines} unreadable store lines skipped"
+    return head + tail + extra
