@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import sys
 import threading
@@ -13,9 +14,12 @@ from fractions import Fraction
 import cloudpickle
 import numpy as np
 import pytest
+import sympy
 from distributed import Client, LocalCluster
 
+from tumcheck.cli import main
 from tumcheck.errors import InputError
+from tumcheck.matrices import build_matrix
 from tumcheck.sweep import (
     MANIFEST_NAME,
     STORE_NAME,
@@ -24,6 +28,7 @@ from tumcheck.sweep import (
     example_task,
     load_results,
     run_sweep,
+    search_sweep,
     seeded_specs,
     spec_key,
     task_seed,
@@ -279,3 +284,54 @@ def test_a_killed_worker_costs_only_its_tasks(tmp_path):
         spec_key(s): example_task({**s, "sleep": 0}) for s in specs
     }
     assert len(store_lines(tmp_path)) == 16
+
+
+# ------------------------------------------------------------------ built-in sweeps
+def test_search_sweep_specs_are_plain_seeded_and_checked():
+    sweep = search_sweep((1, 1, 1), 2, matrix="B", max_size=6, tries=50, seeds=5, base_seed=11)
+    assert sweep == search_sweep([1, 1, 1], 2, matrix="B", max_size=6, tries=50, seeds=5, base_seed=11)
+    assert [s["replica"] for s in sweep.specs] == list(range(5))
+    assert len({s["seed"] for s in sweep.specs}) == 5
+    assert all(json.loads(canonical_spec(s)) == s for s in sweep.specs)
+    assert sweep.specs[0]["seed"] != search_sweep((1, 1, 1), 2, matrix="B", base_seed=12).specs[0]["seed"]
+    for bad, named in [
+        ({"matrix": "C"}, "matrix='C'"),
+        ({"method": "holes"}, "method='holes'"),
+        ({"seeds": 0}, "seeds=0"),
+        ({"shape": (1, 1)}, "shape=(1, 1)"),
+    ]:
+        with pytest.raises(InputError, match=re.escape(named)):
+            search_sweep(**{"shape": (1, 1, 1), "max_edge_sq": 2, **bad})
+
+
+def test_search_sweep_finds_certificates_that_check_independently(tmp_path, client):
+    sweep = search_sweep((1, 1, 1), 2, matrix="B", max_size=8, tries=300, seeds=4, base_seed=0)
+    summary = sweep.run(tmp_path, client=client, progress=False)
+    assert (summary.done, summary.failed) == (4, 0)
+    matrix = build_matrix((1, 1, 1), 2, "B").matrix.toarray()
+    found = 0
+    for record in load_results(tmp_path).values():
+        result = record["result"]
+        assert "search_seconds" not in result and "seconds" not in result["stats"]
+        assert result["stats"]["seed"] == record["spec"]["seed"]
+        if result["verdict"] == "NOT TU":
+            found += 1
+            cert = result["certificate"]
+            entries = matrix[np.ix_(cert["rows"], cert["cols"])]
+            assert entries.tolist() == cert["entries"]
+            assert sympy.Matrix(entries.tolist()).det() == cert["determinant"] and abs(cert["determinant"]) >= 2
+        else:
+            assert result["verdict"] == "UNDECIDED" and result["certificate"] is None
+    assert found >= 1  # B of the unit cube has 6 x 6 violators, which 300 tries meet
+
+
+def test_cli_sweep_search_runs_resumes_and_reports(tmp_path, cluster, capsys):
+    argv = ["sweep", "search", "--matrix", "B", "--max-size", "6", "--tries", "100", "--no-progress"]
+    argv += ["--scheduler", cluster.scheduler_address, "--out", str(tmp_path)]
+    assert main([*argv, "--seeds", "2"]) == 0
+    first = capsys.readouterr().out
+    assert "sweep search: 2 tasks: 2 done, 0 skipped, 0 failed" in first and "verdicts:" in first
+    assert main([*argv, "--seeds", "3"]) == 0
+    assert "3 tasks: 1 done, 2 skipped, 0 failed" in capsys.readouterr().out
+    assert main(["sweep", "search", "--workers", "0", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == "tumcheck sweep: error: workers=0 must be a positive integer"

@@ -72,6 +72,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import hashlib
 import json
 import logging
@@ -82,7 +83,7 @@ import socket
 import sys
 import time
 import traceback
-from collections.abc import Callable, Collection, Iterable, Iterator
+from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
@@ -102,6 +103,10 @@ __all__ = [
     "seeded_specs",
     "to_plain",
     "example_task",
+    "Sweep",
+    "search_sweep",
+    "search_task",
+    "describe_results",
     "STORE_NAME",
     "MANIFEST_NAME",
 ]
@@ -572,6 +577,7 @@ def run_sweep(
                     status = _map_and_store(
                         dask_client, task_function, todo, timing_keys, time_limit, store, bar, counts, failures, totals
                     )
+                    bar.close()  # before the cluster shuts down, so the bar's rate is the sweep's
         except KeyboardInterrupt:
             status = "interrupted"
         finally:
@@ -681,3 +687,195 @@ def _message(name: str, s: SweepSummary) -> str:
     if s.unreadable_lines:
         extra += f"; {s.unreadable_lines} unreadable store lines skipped"
     return head + tail + extra
+
+
+# -------------------------------------------------------- built-in sweeps
+@dataclass(frozen=True)
+class Sweep:
+    """A ready sweep: its name, task function, spec list and the result keys that are timings.
+
+    >>> sweep = search_sweep((1, 1, 0), 2, matrix="D", max_size=3, tries=5, seeds=2)
+    >>> sweep.name, len(sweep.specs), sweep.task is search_task
+    ('search', 2, True)
+    """
+
+    name: str
+    task: Callable[[dict], Any]
+    specs: list[dict]
+    timing_keys: tuple[str, ...] = ()
+
+    def run(self, out_dir: str | Path, **options) -> SweepSummary:
+        """:func:`run_sweep` of this sweep into ``out_dir`` (``options`` as there)."""
+        return run_sweep(self.task, self.specs, out_dir, timing_keys=self.timing_keys, name=self.name, **options)
+
+
+def _positive_int(value: Any, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        raise InputError(f"{name}={value!r} must be a positive integer")
+    return int(value)
+
+
+def _shape(value: Any, name: str = "shape") -> list[int]:
+    try:
+        shape = [int(n) for n in value]
+    except (TypeError, ValueError):
+        raise InputError(f"{name}={value!r} must be three non-negative integers") from None
+    if len(shape) != 3 or min(shape) < 0 or any(int(n) != n for n in value):
+        raise InputError(f"{name}={value!r} must be three non-negative integers")
+    return shape
+
+
+_SEARCH_METHODS = ("det", "camion")
+
+
+def search_sweep(
+    shape: Sequence[int],
+    max_edge_sq: int,
+    *,
+    matrix: str = "D",
+    drop_flat_folds: bool = False,
+    method: str = "det",
+    max_size: int = 20,
+    tries: int = 500,
+    seeds: int = 8,
+    base_seed: int = 0,
+) -> Sweep:
+    """Randomized TU searches on B or D of one triangle space, one seed per task.
+
+    Each of the ``seeds`` tasks runs ``tries`` seeded randomized growths of
+    :func:`tumcheck.determinants.minor_search` (``method="det"``: a square
+    submatrix with determinant outside {-1, 0, 1}) or
+    :func:`tumcheck.camion.eulerian_search` (``method="camion"``: an Eulerian
+    square submatrix whose entry sum is 2 mod 4) up to order ``max_size``;
+    see :func:`search_task`.  The number of tries, not a time limit, bounds each
+    task, so that its result depends on its seed only.
+
+    >>> sweep = search_sweep((1, 1, 1), 2, seeds=3, base_seed=5)
+    >>> [s["replica"] for s in sweep.specs], len({s["seed"] for s in sweep.specs})
+    ([0, 1, 2], 3)
+    """
+    if matrix not in ("B", "D"):
+        raise InputError(f"matrix={matrix!r}: expected 'B' or 'D'")
+    if method not in _SEARCH_METHODS:
+        raise InputError(f"method={method!r}: expected one of {', '.join(_SEARCH_METHODS)}")
+    params = {
+        "shape": _shape(shape),
+        "max_edge_sq": _positive_int(max_edge_sq, "max_edge_sq"),
+        "matrix": matrix,
+        "drop_flat_folds": bool(drop_flat_folds),
+        "method": method,
+        "max_size": _positive_int(max_size, "max_size"),
+        "tries": _positive_int(tries, "tries"),
+    }
+    replicas = [{**params, "replica": i} for i in range(_positive_int(seeds, "seeds"))]
+    return Sweep("search", search_task, seeded_specs(replicas, base_seed), timing_keys=("search_seconds",))
+
+
+@functools.lru_cache(maxsize=4)
+def _search_matrix(shape: tuple[int, int, int], max_edge_sq: int, matrix: str, drop_flat_folds: bool):
+    from tumcheck.matrices import build_matrix
+
+    # A worker runs many seeds of the same space: build its matrix once.
+    return build_matrix(shape, max_edge_sq, matrix, drop_flat_folds=drop_flat_folds)
+
+
+def search_task(spec: dict) -> dict:
+    """One seeded randomized search for a TU violator (the task of :func:`search_sweep`).
+
+    ``spec`` holds ``shape``, ``max_edge_sq``, ``matrix`` (``"B"`` or ``"D"``),
+    ``drop_flat_folds``, ``method`` (``"det"`` or ``"camion"``), ``max_size``,
+    ``tries`` and ``seed``.  The result holds the verdict, its message, the
+    search statistics and, for ``"NOT TU"``, the certificate (rows, columns,
+    their labels, entries, determinant) together with ``checked``: what this
+    task re-computed exactly from the matrix before recording the claim --
+    for ``det`` the Bareiss determinant of the submatrix (|det| >= 2), for
+    ``camion`` its even row and column sums and an entry sum of 2 mod 4.
+
+    >>> r = search_task({"shape": [1, 1, 1], "max_edge_sq": 2, "matrix": "B", "drop_flat_folds": False,
+    ...                  "method": "det", "max_size": 6, "tries": 200, "seed": 1})
+    >>> r["verdict"], len(r["certificate"]["rows"]) <= 6, abs(r["certificate"]["determinant"]), r["checked"]
+    ('NOT TU', True, 2, 'exact determinant re-computed from the matrix')
+    """
+    labelled = _search_matrix(
+        tuple(_shape(spec["shape"])), int(spec["max_edge_sq"]), spec["matrix"], bool(spec["drop_flat_folds"])
+    )
+    method = spec["method"]
+    options = {"method": "random", "seed": int(spec["seed"]), "tries": int(spec["tries"])}
+    if method == "det":
+        from tumcheck.determinants import minor_search
+
+        verdict = minor_search(labelled, int(spec["max_size"]), **options)
+    elif method == "camion":
+        from tumcheck.camion import eulerian_search
+
+        verdict = eulerian_search(labelled, int(spec["max_size"]), **options)
+    else:
+        raise InputError(f"method={method!r}: expected one of {', '.join(_SEARCH_METHODS)}")
+    stats = dict(verdict.stats)
+    seconds = stats.pop("seconds", None)
+    result = {
+        "verdict": verdict.verdict,
+        "method": verdict.method,
+        "max_size": verdict.max_size,
+        "message": verdict.message,
+        "stats": stats,
+        "certificate": None,
+        "checked": None,
+        "search_seconds": seconds,
+    }
+    if verdict.verdict == "NOT TU":
+        result["certificate"], result["checked"] = _checked_certificate(labelled, verdict.certificate, method)
+    return result
+
+
+def _checked_certificate(labelled, certificate, method: str) -> tuple[dict, str]:
+    """The certificate as plain data, after re-computing from the matrix what it claims."""
+    from tumcheck.determinants import bareiss_determinant
+
+    rows, cols = [int(r) for r in certificate.rows], [int(c) for c in certificate.cols]
+    entries = labelled.submatrix(rows, cols).tolist()
+    if [list(r) for r in certificate.entries] != entries:
+        raise RuntimeError(f"certificate entries differ from the matrix at rows {rows}, columns {cols}")
+    determinant = bareiss_determinant(entries)
+    if method == "det" or len(rows) == 1:
+        if abs(determinant) < 2 and not (len(rows) == 1 and abs(entries[0][0]) >= 2):
+            raise RuntimeError(f"certificate at rows {rows}, columns {cols} has determinant {determinant}")
+        checked = "exact determinant re-computed from the matrix"
+    else:
+        sums = [sum(r) for r in entries] + [sum(c) for c in zip(*entries, strict=True)]
+        if any(s % 2 for s in sums) or sum(map(sum, entries)) % 4 != 2:
+            raise RuntimeError(f"certificate at rows {rows}, columns {cols} is not an Eulerian violator of Camion")
+        checked = "even row and column sums and entry sum 2 mod 4 re-computed from the matrix"
+    return {
+        "rows": rows,
+        "cols": cols,
+        "row_labels": [labelled.row_label(r) for r in rows],
+        "col_labels": [labelled.col_label(c) for c in cols],
+        "entries": entries,
+        "determinant": determinant,
+    }, checked
+
+
+def describe_results(name: str, records: dict[str, dict]) -> list[str]:
+    """A few lines summing up a sweep's stored results (what ``tumcheck sweep`` prints at the end).
+
+    >>> describe_results("search", {"k": {"status": "done", "spec": {"seed": 4}, "result": {
+    ...     "verdict": "NOT TU", "certificate": {"rows": [0, 1], "determinant": -2}}}})
+    ['verdicts: NOT TU 1', 'smallest certificate: 2 x 2, determinant -2 (seed 4, key k)']
+    """
+    done = {k: r for k, r in records.items() if r["status"] == "done"}
+    if name == "search":
+        verdicts: dict[str, int] = {}
+        for record in done.values():
+            verdicts[record["result"]["verdict"]] = verdicts.get(record["result"]["verdict"], 0) + 1
+        lines = ["verdicts: " + ", ".join(f"{v} {n}" for v, n in sorted(verdicts.items()))]
+        found = [(len(r["result"]["certificate"]["rows"]), k) for k, r in done.items() if r["result"]["certificate"]]
+        if found:
+            size, key = min(found)
+            best = done[key]
+            lines.append(
+                f"smallest certificate: {size} x {size}, determinant {best['result']['certificate']['determinant']} "
+                f"(seed {best['spec']['seed']}, key {key})"
+            )
+        return lines
+    return [f"{len(done)} of {len(records)} stored tasks done"]
