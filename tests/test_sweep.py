@@ -165,7 +165,7 @@ def test_a_folder_holds_one_task_and_one_running_sweep(tmp_path):
 
 
 # ------------------------------------------------------------------ on a cluster
-def test_one_worker_and_two_workers_give_identical_stores(tmp_path, cluster):
+def test_one_worker_and_two_workers_give_identical_stores(tmp_path, cluster, client):
     specs = mixed_specs()
     one = run_sweep(example_task, specs, tmp_path / "one", workers=1, progress=False)
     # The same sweep in the opposite order, on a two-worker cluster given by its address.
@@ -174,6 +174,9 @@ def test_one_worker_and_two_workers_give_identical_stores(tmp_path, cluster):
     assert (one.done, one.failed, one.skipped) == (two.done, two.failed, two.skipped) == (8, 2, 0)
     records_one, records_two = load_results(tmp_path / "one"), load_results(tmp_path / "two")
     assert without_timing(records_one) == without_timing(records_two)
+    chunked = run_sweep(example_task, specs, tmp_path / "chunked", client=client, chunksize=4, progress=False)
+    assert (chunked.done, chunked.failed) == (8, 2)
+    assert without_timing(load_results(tmp_path / "chunked")) == without_timing(records_one)
     assert records_one != records_two  # the timing fields do differ ...
     assert len({r["timing"]["worker"] for r in records_two.values()}) == 2  # ... and both workers ran tasks
     # Every result is the task's own value for its spec, computed here in-process.

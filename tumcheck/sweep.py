@@ -506,6 +506,7 @@ def run_sweep(
     progress: bool = True,
     timing_keys: Collection[str] = (),
     time_limit: float | None = None,
+    chunksize: int = 1,
     name: str | None = None,
 ) -> SweepSummary:
     """Map ``task_function`` over ``specs`` on dask.distributed, storing each result in ``out_dir`` as it finishes.
@@ -536,6 +537,11 @@ def run_sweep(
     time_limit : float, optional
         Seconds to wait for results; the tasks left are cancelled and counted
         as ``pending`` (they run on resume).
+    chunksize : int
+        Specs per Dask task (as in ``concurrent.futures.Executor.map``): for
+        tasks of a few milliseconds, where Dask's own overhead per task (about
+        a millisecond) would dominate.  A chunk's records are stored when the
+        chunk finishes; a worker lost mid-chunk costs the whole chunk.
     name : str, optional
         The sweep's name for the progress bar and the message.
 
@@ -549,6 +555,7 @@ def run_sweep(
     name = name or getattr(task_function, "__name__", "sweep")
     timing_keys = tuple(timing_keys)
     _check_connection(workers, scheduler, client)
+    chunksize = _positive_int(chunksize, "chunksize")
     if time_limit is not None and not time_limit > 0:
         raise InputError(f"time_limit={time_limit!r} must be positive seconds (or None)")
     unique: dict[str, str] = {}
@@ -575,7 +582,17 @@ def run_sweep(
                 with _connect(workers, scheduler, client) as dask_client:
                     n_workers = len(dask_client.scheduler_info().get("workers", {}))
                     status = _map_and_store(
-                        dask_client, task_function, todo, timing_keys, time_limit, store, bar, counts, failures, totals
+                        dask_client,
+                        task_function,
+                        todo,
+                        timing_keys,
+                        time_limit,
+                        chunksize,
+                        store,
+                        bar,
+                        counts,
+                        failures,
+                        totals,
                     )
                     bar.close()  # before the cluster shuts down, so the bar's rate is the sweep's
         except KeyboardInterrupt:
@@ -615,60 +632,75 @@ def _progress_bar(progress: bool, total: int, initial: int, name: str):
     return tqdm(total=total, initial=initial, desc=f"sweep {name}", unit="task", disable=not progress, file=sys.stderr)
 
 
-def _map_and_store(client, task_function, todo, timing_keys, time_limit, store, bar, counts, failures, totals) -> str:
-    """Submit the tasks, then write each record as its future completes; return the sweep status."""
+def _run_chunk(canonicals: list[str], task_function: Callable, timing_keys: tuple[str, ...]) -> str:
+    """Run the tasks of one chunk in turn; their records, one line each."""
+    return "".join(_run_task(text, task_function, timing_keys) for text in canonicals)
+
+
+def _map_and_store(
+    client, task_function, todo, timing_keys, time_limit, chunksize, store, bar, counts, failures, totals
+) -> str:
+    """Submit the tasks, then write the records of each batch of completed futures; return the sweep status.
+
+    Results are collected as they complete, in whatever batches have finished
+    (one fsync per batch), and each future is dropped once stored, so the
+    cluster forgets its result.
+    """
     from distributed import TimeoutError as DaskTimeoutError
     from distributed import as_completed
 
     token = os.urandom(4).hex()  # fresh Dask keys per run: a rerun never picks up a stale result
     keys = list(todo)
+    chunks = [keys[i : i + chunksize] for i in range(0, len(keys), chunksize)]
     futures = client.map(
-        _run_task,
-        [todo[k] for k in keys],
-        key=[f"sweep-{k}-{token}" for k in keys],
+        _run_chunk,
+        [[todo[k] for k in chunk] for chunk in chunks],
+        key=[f"sweep-{chunk[0]}-{len(chunk)}-{token}" for chunk in chunks],
         task_function=task_function,
         timing_keys=timing_keys,
         pure=False,
     )
-    by_dask_key = {f.key: k for f, k in zip(futures, keys, strict=True)}
-    remaining = set(futures)
+    remaining = {f.key: (f, chunk) for f, chunk in zip(futures, chunks, strict=True)}
+    completed = as_completed(futures, loop=client.loop, with_results=True, raise_errors=False, timeout=time_limit)
+    del futures
     try:
-        for future in as_completed(futures, loop=client.loop, timeout=time_limit):
-            key = by_dask_key[future.key]
-            try:
-                line = future.result()
-            except Exception as exc:  # the task never returned: KilledWorker, cancelled, lost scheduler
-                line = _record_line(
-                    key,
-                    json.loads(todo[key]),
-                    status="failed",
-                    result=None,
-                    error=_error_dict(exc),
-                    timing={},
-                )
-            remaining.discard(future)
-            future.release()
-            store.append(line)
-            record = json.loads(line)
-            counts[record["status"]] += 1
-            totals["task_seconds"] += record["timing"].get("seconds", 0.0)
-            totals["sent"] += len(todo[key])
-            totals["received"] += len(line)
-            if record["status"] == "failed":
-                error = record["error"]
-                failures.append(
-                    {"key": key, "spec": record["spec"], "type": error["type"], "message": error["message"]}
-                )
-            bar.update(1)
+        for batch in completed.batches():
+            text = []
+            for future, outcome in batch:
+                chunk = remaining.pop(future.key)[1]
+                if future.status == "finished":
+                    text.append(outcome)
+                else:  # the chunk never returned: KilledWorker, cancelled, lost scheduler
+                    error = _error_dict(outcome[1] if isinstance(outcome, tuple) else outcome)
+                    for key in chunk:
+                        spec = json.loads(todo[key])
+                        text.append(_record_line(key, spec, status="failed", result=None, error=error, timing={}))
+                totals["sent"] += sum(len(todo[k]) for k in chunk)
+            store.append("".join(text))
+            lines = "".join(text).splitlines(keepends=True)
+            for line in lines:
+                _count(json.loads(line), len(line), counts, failures, totals)
+            bar.update(len(lines))
             if counts["failed"]:
                 bar.set_postfix(failed=counts["failed"], refresh=False)
     except DaskTimeoutError:
-        client.cancel(list(remaining))
+        client.cancel([f for f, _ in remaining.values()])
         return "time_limit"
     except BaseException:
-        client.cancel(list(remaining))
+        client.cancel([f for f, _ in remaining.values()])
         raise
     return "complete"
+
+
+def _count(record: dict, size: int, counts: dict, failures: list, totals: dict) -> None:
+    counts[record["status"]] += 1
+    totals["task_seconds"] += record["timing"].get("seconds", 0.0)
+    totals["received"] += size
+    if record["status"] == "failed":
+        error = record["error"]
+        failures.append(
+            {"key": record["key"], "spec": record["spec"], "type": error["type"], "message": error["message"]}
+        )
 
 
 def _message(name: str, s: SweepSummary) -> str:
