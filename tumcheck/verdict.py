@@ -123,11 +123,17 @@ def as_integer_matrix(matrix: Any) -> sp.csc_array:
     if np.iscomplexobj(values):
         raise InputError("matrix has complex entries")
     if values.size and not np.issubdtype(values.dtype, np.integer):
-        bad = np.flatnonzero(values != np.round(values))
+        # NaN, infinities and integers too large for int64 would be cast to garbage: reject them.
+        bad = np.flatnonzero(~np.isfinite(values) | (values != np.round(values)) | (np.abs(values) >= 2.0**63))
         if bad.size:
             coo = sp.coo_array(csc)
-            i = int(np.flatnonzero(coo.data != np.round(coo.data))[0])
-            raise InputError(f"matrix entry ({coo.row[i]}, {coo.col[i]}) = {coo.data[i]!r} is not an integer")
+            data = coo.data
+            i = int(np.flatnonzero(~np.isfinite(data) | (data != np.round(data)) | (np.abs(data) >= 2.0**63))[0])
+            raise InputError(f"matrix entry ({coo.row[i]}, {coo.col[i]}) = {coo.data[i].item()!r} is not an integer")
+    if values.size and values.dtype == np.uint64 and values.max() >= 2**63:
+        coo = sp.coo_array(csc)
+        i = int(np.flatnonzero(coo.data >= 2**63)[0])
+        raise InputError(f"matrix entry ({coo.row[i]}, {coo.col[i]}) = {coo.data[i].item()!r} does not fit in int64")
     out = sp.csc_array(csc, dtype=np.int64)
     out.eliminate_zeros()
     out.sort_indices()

@@ -1,0 +1,989 @@
+"""Exact determinants, and exhaustive or randomized searches for a violating minor.
+
+A matrix is *totally unimodular* (TU) if every square submatrix has
+determinant 0, +1 or -1 (Schrijver, *Theory of Linear and Integer
+Programming*, Wiley 1986, Ch. 19).  A *violating minor* is a square submatrix
+whose determinant is not in {-1, 0, 1}; it certifies that the matrix is not TU.
+
+Determinants are computed exactly by fraction-free Bareiss elimination on
+Python integers (:func:`bareiss_determinant`); nothing here uses floating
+point.
+
+Which submatrices need to be looked at
+--------------------------------------
+Call a square matrix *minimally non-TU* if its determinant is not in
+{-1, 0, 1} but every proper square submatrix has determinant in {-1, 0, 1}.
+A smallest violating minor of any matrix is minimally non-TU.  Call a matrix
+*Eulerian* if all its row and column sums are even.
+
+**Lemma.** Let ``A`` be an ``n x n`` minimally non-TU matrix with entries in
+{-1, 0, 1}.  Then (a) ``det A = +-2``; (b) ``A`` is Eulerian; (c) the entry sum
+of ``A`` is 2 mod 4; (d) the bipartite row/column graph of ``A`` (an edge per
+nonzero entry) is connected.  Conversely, (e) every Eulerian square 0/+-1
+matrix with nonzero determinant has an even determinant.
+
+*Proof.* (a), (c) by induction on ``n``; ``n = 1`` is impossible since the
+entries are in {-1, 0, 1}.  For ``n = 2`` the determinant is +-2 only if all
+four entries are +-1 with an odd number of -1, so the sum is +-2.  For
+``n > 2``, multiply a row by -1 if needed so that some entry, say ``a_11``, is
+1 (this keeps minimality and, as the row sum is even by (b), the sum mod 4).
+Pivoting on it gives ``C' = C - c r`` (``c``: rest of column 1, ``r``: rest of
+row 1, ``C``: the rest); ``c'_ij = a_11 a_ij - a_i1 a_1j`` is a 2 x 2 minor of
+``A``, and more generally ``det C'[I, J] = det A[{1} + I, {1} + J]``.  So
+``C'`` is a minimally non-TU 0/+-1 matrix of order ``n - 1`` with
+``det C' = det A``.  With ``R`` and ``K`` the (even) sums of row 1 and column
+1, ``sum A - sum C' = R K = 0 mod 4``.  (b): the cofactors of ``A`` are
+``(n-1)``-minors, so ``adj A`` has entries in {-1, 0, 1}, and ``A^-1 =
+adj A / det A`` is nonsingular with entries in {0, +-1/2}.  Over GF(2),
+``det A`` is even, and some cofactor is odd (``adj A != 0``), so ``A`` has rank
+``n - 1`` over GF(2) and a one-dimensional kernel.  For each column ``x`` of
+``A^-1``, ``A (2x) = 2 e_j`` gives ``A y = 0`` over GF(2) with ``y`` the support
+of ``x`` (nonzero); so all columns of ``A^-1`` have the same support ``y``, and
+as ``A^-1`` has no zero row, ``y`` is all ones: every row sum of ``A`` is even.
+The same for ``A^T`` gives the columns.  (d): if the graph were disconnected,
+``det A`` would be a product of the determinants of square proper diagonal
+blocks (or 0).  (e): the rows of an Eulerian matrix sum to 0 over GF(2), so
+its determinant is even.  QED.
+
+Hence a matrix with entries in {-1, 0, 1} has a violating minor of order at
+most ``k`` iff it has a *connected Eulerian* square submatrix of order at most
+``k`` with nonzero determinant (and that determinant is then even).  The
+exhaustive search below enumerates exactly these, size by size, after three
+reductions that no smallest violator can be affected by:
+
+* rows and columns that are zero, or parallel (equal up to sign) to an earlier
+  one, are dropped (a minor using two parallel lines is 0; one using a
+  dropped line equals +- one using its representative);
+* the *2-core* of the row/column graph is kept (an Eulerian submatrix without
+  zero lines has all degrees >= 2);
+* the rest is split into connected components, each searched alone (a minor of
+  a block-diagonal matrix is a product of minors of its blocks).
+
+Within a component, connected vertex sets are enumerated once each with the
+ESU algorithm (S. Wernicke, IEEE/ACM TCBB 3(4), 2006), pruned as soon as some
+chosen row or column can no longer reach an even degree >= 2.
+
+Example
+-------
+The vertex/edge incidence matrix of a triangle (an odd cycle) is not TU:
+
+>>> triangle = [[1, 1, 0], [0, 1, 1], [1, 0, 1]]
+>>> bareiss_determinant(triangle)
+2
+>>> result = exhaustive_tu(triangle)
+>>> result.verdict, result.certificate.determinant
+('NOT TU', 2)
+>>> exhaustive_tu([[1, -1, 0], [0, 1, -1]]).verdict
+'TU'
+"""
+
+from __future__ import annotations
+
+import operator
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from tumcheck.errors import InputError
+from tumcheck.verdict import Submatrix, TUVerdict, as_integer_matrix
+
+__all__ = [
+    "bareiss_determinant",
+    "entry_violation",
+    "minor_search",
+    "exhaustive_tu",
+    "submatrix_certificate",
+    "SearchGraph",
+]
+
+_CLOCK_EVERY = 2048  # search nodes between two looks at the clock
+
+
+# ------------------------------------------------------------- determinants
+def _integer(value: Any, where: str) -> int:
+    try:
+        return operator.index(value)
+    except TypeError:
+        pass
+    if isinstance(value, float | Fraction | np.floating) and value == int(value):
+        return int(value)
+    raise InputError(f"entry {where} = {value!r} is not an integer")
+
+
+def _integer_rows(entries: Any) -> list[list[int]]:
+    """Validated square list of lists of Python ints."""
+    if sp.issparse(entries):
+        entries = entries.toarray()
+    if isinstance(entries, np.ndarray):
+        if entries.ndim != 2:
+            raise InputError(f"determinant needs a 2-D array, got shape {entries.shape}")
+        if np.issubdtype(entries.dtype, np.integer):
+            rows = entries.astype(object).tolist()  # object keeps Python ints, no overflow
+        else:
+            rows = entries.tolist()
+    else:
+        rows = [list(row) for row in entries]
+    n = len(rows)
+    out = []
+    for i, row in enumerate(rows):
+        if len(row) != n:
+            raise InputError(f"determinant needs a square matrix: row {i} has {len(row)} entries, expected {n}")
+        out.append([_integer(x, f"({i}, {j})") for j, x in enumerate(row)])
+    return out
+
+
+def _bareiss(a: list[list[int]]) -> int:
+    """Determinant of the square list-of-lists ``a`` (modified in place)."""
+    n = len(a)
+    sign, previous = 1, 1
+    for k in range(n - 1):
+        if a[k][k] == 0:
+            swap = next((i for i in range(k + 1, n) if a[i][k] != 0), None)
+            if swap is None:
+                return 0
+            a[k], a[swap] = a[swap], a[k]
+            sign = -sign
+        pivot, row_k = a[k][k], a[k]
+        for i in range(k + 1, n):
+            row_i = a[i]
+            factor = row_i[k]
+            for j in range(k + 1, n):
+                # Sylvester's identity: the division is exact.
+                row_i[j] = (row_i[j] * pivot - factor * row_k[j]) // previous
+        previous = pivot
+    return sign * a[n - 1][n - 1] if n else 1
+
+
+def bareiss_determinant(entries: Any) -> int:
+    """The exact determinant of a square integer matrix.
+
+    Fraction-free Gaussian elimination (E. H. Bareiss, *Math. Comp.* 22,
+    1968): after step ``k`` every entry is a ``(k+1) x (k+1)`` minor of the
+    input, so all divisions are exact and all numbers stay integers; a zero
+    pivot is replaced by swapping in a lower row (which flips the sign).
+    Python integers never overflow.  The determinant of the 0 x 0 matrix is 1.
+
+    Parameters
+    ----------
+    entries : sequence of sequences, numpy array or scipy.sparse matrix
+        Integer entries (integer-valued floats and Fractions are accepted).
+
+    Raises
+    ------
+    InputError
+        If the matrix is not square or an entry is not an integer.
+
+    >>> bareiss_determinant([[0, 2], [3, 1]])
+    -6
+    >>> bareiss_determinant([[2**70, 1], [1, 1]]) == 2**70 - 1
+    True
+    """
+    return _bareiss(_integer_rows(entries))
+
+
+# -------------------------------------------------------------- certificates
+def submatrix_certificate(matrix: sp.csc_array, rows: Sequence[int], cols: Sequence[int]) -> Submatrix:
+    """The square submatrix at sorted ``rows`` and ``cols`` with its exact determinant.
+
+    >>> A = as_integer_matrix([[1, 1, 0], [0, 1, 1], [1, 0, 1]])
+    >>> submatrix_certificate(A, [2, 0, 1], [0, 1, 2]).determinant
+    2
+    """
+    rows = tuple(sorted(int(i) for i in rows))
+    cols = tuple(sorted(int(j) for j in cols))
+    dense = matrix[np.asarray(rows, dtype=np.int64)][:, np.asarray(cols, dtype=np.int64)].toarray()
+    entries = tuple(tuple(int(x) for x in row) for row in dense)
+    return Submatrix(rows, cols, entries, _bareiss([list(r) for r in entries]))
+
+
+def entry_violation(M: Any) -> Submatrix | None:
+    """An entry outside {-1, 0, 1} as a 1 x 1 violating submatrix, or ``None``.
+
+    Of all such entries the first in row-major order is returned.
+
+    >>> entry_violation([[1, 0], [-1, 3]])
+    Submatrix(rows=(1,), cols=(1,), entries=((3,),), determinant=3)
+    >>> entry_violation([[1, 0], [-1, 1]]) is None
+    True
+    """
+    A = as_integer_matrix(M)
+    bad = np.flatnonzero(np.abs(A.data) > 1)
+    if not bad.size:
+        return None
+    col_of_entry = np.repeat(np.arange(A.shape[1]), np.diff(A.indptr))
+    row, col = A.indices[bad], col_of_entry[bad]
+    first = np.lexsort((col, row))[0]
+    value = int(A.data[bad[first]])
+    return Submatrix((int(row[first]),), (int(col[first]),), ((value,),), value)
+
+
+# -------------------------------------------------------- the search graph
+def _parallel_representatives(A: sp.csr_array) -> np.ndarray:
+    """Mask of rows of ``A`` that are nonzero and not parallel (equal up to sign) to an earlier row.
+
+    Rows are hashed by two random integer projections after normalising the
+    sign of their first nonzero entry; hash-equal rows are then compared
+    exactly, so a collision can only keep a row, never drop one wrongly.
+    """
+    A = sp.csr_array(A)
+    n_rows = A.shape[0]
+    nonzero = np.diff(A.indptr) > 0
+    first = np.zeros(n_rows, dtype=np.int64)
+    first[nonzero] = A.data[A.indptr[:-1][nonzero]]
+    normal = sp.csr_array(sp.diags_array(np.where(first < 0, -1, 1), dtype=np.int64) @ A)
+    rng = np.random.default_rng(0x7C0FFEE)
+    # Entries are in {-1, 0, 1} here, so |key| < n_cols * 2**31 cannot overflow int64.
+    weights = rng.integers(1, 2**31, size=(A.shape[1], 2), dtype=np.int64)
+    keys = np.asarray(normal @ weights)
+    _, group = np.unique(keys, axis=0, return_inverse=True)
+    group = group.ravel()
+    order = np.lexsort((np.arange(n_rows), group))
+    is_head = np.ones(n_rows, dtype=bool)
+    is_head[1:] = group[order[1:]] != group[order[:-1]]
+    head_of = order[np.maximum.accumulate(np.where(is_head, np.arange(n_rows), 0))]
+    representative = np.empty(n_rows, dtype=np.int64)
+    representative[order] = head_of
+    same = _line_counts(sp.csr_array(normal - normal[representative])) == 0
+    keep = nonzero & ~(same & (representative != np.arange(n_rows)))
+    return keep
+
+
+def _line_counts(A: sp.csr_array) -> np.ndarray:
+    """Number of nonzero entries in each row of ``A``."""
+    A = sp.csr_array(A, copy=True)
+    A.eliminate_zeros()
+    return np.diff(A.indptr)
+
+
+def _two_core(A: sp.csr_array, rows: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and columns of the 2-core of the bipartite graph of ``A[rows][:, cols]`` (original indices).
+
+    Peels all rows and columns of degree < 2 at once, pass after pass (each
+    pass is two sparse matrix-vector products).
+    """
+    pattern = sp.csr_array(A[rows][:, cols] != 0, dtype=np.int64)
+    alive_rows = np.ones(len(rows), dtype=bool)
+    alive_cols = np.ones(len(cols), dtype=bool)
+    while True:
+        low_rows = alive_rows & (pattern @ alive_cols.astype(np.int64) < 2)
+        low_cols = alive_cols & (pattern.T @ alive_rows.astype(np.int64) < 2)
+        if not low_rows.any() and not low_cols.any():
+            return rows[alive_rows], cols[alive_cols]
+        alive_rows &= ~low_rows
+        alive_cols &= ~low_cols
+
+
+@dataclass
+class Block:
+    """One connected component of the reduced row/column graph, as bit masks for the search.
+
+    Local vertex ``v < n_rows`` is row ``rows[v]`` of the matrix, vertex
+    ``n_rows + j`` is column ``cols[j]``; ``adjacency[v]`` is the bit mask of
+    the neighbours of ``v``; ``values[i]`` maps local column ``j`` to the entry.
+    """
+
+    rows: np.ndarray
+    cols: np.ndarray
+    adjacency: list[int]
+    values: list[dict[int, int]]
+
+    @property
+    def n_rows(self) -> int:
+        return len(self.rows)
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.rows) + len(self.cols)
+
+    @property
+    def order(self) -> int:
+        """The largest order of a square submatrix of the block."""
+        return min(len(self.rows), len(self.cols))
+
+    @property
+    def row_mask(self) -> int:
+        return (1 << self.n_rows) - 1
+
+    def split(self, vertex_set: int) -> tuple[list[int], list[int]]:
+        """Local row and column indices of a vertex bit mask."""
+        rows, cols, r = [], [], self.n_rows
+        while vertex_set:
+            low = vertex_set & -vertex_set
+            v = low.bit_length() - 1
+            vertex_set ^= low
+            if v < r:
+                rows.append(v)
+            else:
+                cols.append(v - r)
+        return rows, cols
+
+    def entries(self, rows: list[int], cols: list[int]) -> list[list[int]]:
+        return [[self.values[i].get(j, 0) for j in cols] for i in rows]
+
+    def original(self, rows: list[int], cols: list[int]) -> tuple[list[int], list[int]]:
+        return [int(self.rows[i]) for i in rows], [int(self.cols[j]) for j in cols]
+
+
+@dataclass
+class SearchGraph:
+    """The reduced matrix that the searches walk: components of the 2-core, parallel lines dropped.
+
+    Built by :meth:`from_matrix`; ``reductions`` records what was dropped.
+    Valid for matrices with entries in {-1, 0, 1} (see the module docstring
+    for why no smallest violator is lost).
+    """
+
+    matrix: sp.csc_array
+    blocks: list[Block]
+    reductions: dict[str, int] = field(default_factory=dict)
+
+    @classmethod
+    def from_matrix(cls, matrix: sp.csc_array) -> SearchGraph:
+        m, n = matrix.shape
+        if m * n <= _DENSE_LIMIT:
+            rows, cols, reductions, (sub_row, sub_col, sub_val), labels = _reduce_dense(matrix.toarray())
+        else:
+            rows, cols, reductions, (sub_row, sub_col, sub_val), labels = _reduce_sparse(sp.csr_array(matrix))
+        label_rows, label_cols = labels
+        blocks: list[Block] = []
+        for c in range(int(label_rows.max(initial=-1)) + 1):
+            local_rows = np.flatnonzero(label_rows == c)
+            local_cols = np.flatnonzero(label_cols == c)
+            if len(local_rows) and len(local_cols):
+                blocks.append(_make_block(sub_row, sub_col, sub_val, rows, cols, local_rows, local_cols))
+        blocks.sort(key=lambda b: (b.n_vertices, int(b.rows[0])))
+        reductions["components"] = len(blocks)
+        return cls(matrix, blocks, reductions)
+
+    @property
+    def order(self) -> int:
+        """The largest order of a square submatrix that can be a smallest violator."""
+        return max((b.order for b in self.blocks), default=0)
+
+    def certificate(self, block: Block, rows: list[int], cols: list[int]) -> Submatrix:
+        return submatrix_certificate(self.matrix, *block.original(rows, cols))
+
+
+_DENSE_LIMIT = 4096  # matrices with at most this many entries are reduced as dense arrays (less overhead)
+
+
+def _reduce_sparse(A: sp.csr_array):
+    rows = np.flatnonzero(_parallel_representatives(A))
+    cols = np.flatnonzero(_parallel_representatives(sp.csr_array(A.T)))
+    zero_rows = int((_line_counts(A) == 0).sum())
+    zero_cols = int((_line_counts(sp.csr_array(A.T)) == 0).sum())
+    reductions = {
+        "zero_rows": zero_rows,
+        "zero_cols": zero_cols,
+        "parallel_rows": A.shape[0] - zero_rows - len(rows),
+        "parallel_cols": A.shape[1] - zero_cols - len(cols),
+    }
+    before = len(rows) + len(cols)
+    rows, cols = _two_core(A, rows, cols)
+    reductions["outside_2_core"] = before - len(rows) - len(cols)
+    sub = sp.coo_array(A[rows][:, cols])
+    n_rows = len(rows)
+    if sub.nnz:
+        bipartite = sp.coo_array(
+            (np.ones(2 * sub.nnz), (np.r_[sub.row, n_rows + sub.col], np.r_[n_rows + sub.col, sub.row])),
+            shape=(n_rows + len(cols),) * 2,
+        )
+        _, label = connected_components(sp.csr_array(bipartite), directed=False)
+    else:
+        label = np.full(n_rows + len(cols), -1)
+    return rows, cols, reductions, (sub.row, sub.col, sub.data), (label[:n_rows], label[n_rows:])
+
+
+def _dense_representatives(X: np.ndarray) -> np.ndarray:
+    """Mask of nonzero rows of dense ``X`` not parallel (equal up to sign) to an earlier row."""
+    nonzero = (X != 0).any(axis=1)
+    first = X[np.arange(X.shape[0]), (X != 0).argmax(axis=1)]
+    normal = X * np.where(first < 0, -1, 1)[:, None]
+    seen: set[bytes] = set()
+    keep = np.zeros(X.shape[0], dtype=bool)
+    for i, key in enumerate(map(bytes, normal)):  # small matrices only: a set beats np.unique's overhead
+        if key not in seen:
+            seen.add(key)
+            keep[i] = True
+    return keep & nonzero
+
+
+def _reduce_dense(D: np.ndarray):
+    rows = np.flatnonzero(_dense_representatives(D))
+    cols = np.flatnonzero(_dense_representatives(D.T))
+    zero_rows = int((~(D != 0).any(axis=1)).sum())
+    zero_cols = int((~(D != 0).any(axis=0)).sum())
+    reductions = {
+        "zero_rows": zero_rows,
+        "zero_cols": zero_cols,
+        "parallel_rows": D.shape[0] - zero_rows - len(rows),
+        "parallel_cols": D.shape[1] - zero_cols - len(cols),
+    }
+    before = len(rows) + len(cols)
+    nonzero = D != 0
+    while True:  # peel to the 2-core
+        sub = nonzero[np.ix_(rows, cols)]
+        keep_rows, keep_cols = sub.sum(axis=1) >= 2, sub.sum(axis=0) >= 2
+        if keep_rows.all() and keep_cols.all():
+            break
+        rows, cols = rows[keep_rows], cols[keep_cols]
+    reductions["outside_2_core"] = before - len(rows) - len(cols)
+    label_rows = np.full(len(rows), -1)
+    label_cols = np.full(len(cols), -1)
+    component = 0
+    for start in range(len(rows)):  # components by breadth-first sweeps of boolean rows/columns
+        if label_rows[start] >= 0:
+            continue
+        reached_rows = np.zeros(len(rows), dtype=bool)
+        reached_rows[start] = True
+        while True:
+            reached_cols = sub[reached_rows].any(axis=0)
+            grown = sub[:, reached_cols].any(axis=1) | reached_rows
+            if (grown == reached_rows).all():
+                break
+            reached_rows = grown
+        label_rows[reached_rows] = component
+        label_cols[reached_cols] = component
+        component += 1
+    sub_row, sub_col = np.nonzero(sub)
+    sub_val = D[rows[sub_row], cols[sub_col]]
+    return rows, cols, reductions, (sub_row, sub_col, sub_val), (label_rows, label_cols)
+
+
+def _make_block(sub_row, sub_col, sub_val, rows, cols, local_rows, local_cols) -> Block:
+    """The block of ``(local_rows, local_cols)`` of the reduced matrix given by its nonzeros."""
+    row_pos = np.full(len(rows), -1, dtype=np.int64)
+    row_pos[local_rows] = np.arange(len(local_rows))
+    col_pos = np.full(len(cols), -1, dtype=np.int64)
+    col_pos[local_cols] = np.arange(len(local_cols))
+    inside = row_pos[sub_row] >= 0
+    r_idx, c_idx, vals = row_pos[sub_row[inside]], col_pos[sub_col[inside]], sub_val[inside]
+    n_rows = len(local_rows)
+    adjacency = [0] * (n_rows + len(local_cols))
+    values: list[dict[int, int]] = [{} for _ in range(n_rows)]
+    for i, j, v in zip(r_idx.tolist(), c_idx.tolist(), vals.tolist(), strict=True):
+        adjacency[i] |= 1 << (n_rows + j)
+        adjacency[n_rows + j] |= 1 << i
+        values[i][j] = v
+    return Block(rows[local_rows], cols[local_cols], adjacency, values)
+
+
+# --------------------------------------------------- the exhaustive search
+class SearchTimeout(Exception):
+    """The time limit was reached inside a search."""
+
+
+class _Clock:
+    def __init__(self, time_limit: float | None):
+        self.start = time.perf_counter()
+        self.deadline = None if time_limit is None else self.start + time_limit
+        self.nodes = 0
+
+    def tick(self) -> None:
+        self.nodes += 1
+        if self.deadline is not None and self.nodes % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
+            raise SearchTimeout
+
+    def expired(self) -> bool:
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+    @property
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
+
+
+def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list[int], list[int]]]:
+    """Every connected Eulerian ``k x k`` submatrix of ``block``, once each (local rows, cols).
+
+    ESU enumeration of connected vertex sets with ``k`` rows and ``k``
+    columns: the smallest vertex is the root, and a set grows only by
+    vertices larger than the root from its *extension* set (neighbours of the
+    last vertex added that are not adjacent to the earlier ones).  A vertex
+    adjacent to the current set is either in the extension set now or can
+    never be added later, which gives the pruning: stop as soon as a chosen
+    vertex can no longer reach an even degree >= 2.
+    """
+    adjacency = block.adjacency
+    row_mask = block.row_mask
+    col_mask = ((1 << block.n_vertices) - 1) ^ row_mask
+    full = 2 * k
+
+    def viable(check: int, chosen: int, usable: int) -> bool:
+        # Every vertex in ``check`` (a subset of ``chosen``) can still reach an even degree >= 2.
+        while check:
+            low = check & -check
+            check ^= low
+            neighbours = adjacency[low.bit_length() - 1]
+            degree = (neighbours & chosen).bit_count()
+            more = (neighbours & usable).bit_count()
+            if degree + more < 2 or (degree & 1 and not more):
+                return False
+        return True
+
+    def extend(chosen: int, extension: int, closed: int, n_r: int, n_c: int, check: int) -> Iterator[int]:
+        # ``check``: the chosen vertices whose degree or options changed since the parent was viable.
+        clock.tick()
+        usable = extension
+        if n_r == k:
+            usable &= col_mask
+        if n_c == k:
+            usable &= row_mask
+        if not viable(check, chosen, usable):
+            return
+        size = n_r + n_c
+        if size == full:
+            yield chosen  # viable with nothing usable: all degrees are even and >= 2
+            return
+        if size == full - 1:
+            # One vertex is missing: it must touch exactly the chosen vertices of odd degree.
+            odd, rest = 0, chosen
+            while rest:
+                low = rest & -rest
+                rest ^= low
+                if (adjacency[low.bit_length() - 1] & chosen).bit_count() & 1:
+                    odd |= low
+            if odd.bit_count() & 1 or not odd:
+                return
+            while usable:
+                low = usable & -usable
+                usable ^= low
+                if adjacency[low.bit_length() - 1] & chosen == odd:
+                    yield chosen | low
+            return
+        while usable:
+            low = usable & -usable
+            usable ^= low
+            neighbours = adjacency[low.bit_length() - 1]
+            touched = neighbours & chosen
+            child = chosen | low
+            if low & row_mask:
+                child_r, child_c, bounded = n_r + 1, n_c, n_r + 1 == k
+            else:
+                child_r, child_c, bounded = n_r, n_c + 1, n_c + 1 == k
+            yield from extend(
+                child,
+                usable | (neighbours & ~closed & above_root),
+                closed | neighbours,
+                child_r,
+                child_c,
+                child if bounded else touched | low,
+            )
+            if usable and not viable(touched, chosen, usable):
+                return
+
+    for root in range(block.n_vertices):
+        above_root = ~((2 << root) - 1)
+        low = 1 << root
+        is_row = 1 if root < block.n_rows else 0
+        for chosen in extend(low, adjacency[root] & above_root, adjacency[root] | low, is_row, 1 - is_row, low):
+            yield block.split(chosen)
+
+
+def random_squares(
+    graph: SearchGraph, max_size: int, rng: np.random.Generator
+) -> Iterator[tuple[Block, list[int], list[int]]]:
+    """One randomized growth: the square submatrices met while growing a connected submatrix.
+
+    Starts from a uniformly random nonzero entry and adds rows and columns
+    adjacent to the current submatrix, alternately, up to ``max_size x
+    max_size``; yields the submatrix (block, local rows, local cols) each time
+    it is square.  A candidate is drawn with weight ``16**s`` where ``s`` is the
+    number of odd-degree chosen vertices it touches minus the number of
+    even-degree ones (a chordless extension of a path scores 1, closing a
+    chordless cycle 2), which steers the growth towards Eulerian submatrices,
+    the shape of every smallest violator.  (The base 16 was the best of 2, 4,
+    8, 16, 64 and 1000 on D of the unit cube.)
+    """
+    blocks = graph.blocks
+    nnz = np.array([sum((a & b.row_mask).bit_count() for a in b.adjacency[b.n_rows :]) for b in blocks], dtype=float)
+    block = blocks[int(rng.choice(len(blocks), p=nnz / nnz.sum()))]
+    adjacency, row_mask = block.adjacency, block.row_mask
+    degrees = np.array([a.bit_count() for a in adjacency[: block.n_rows]], dtype=float)
+    row = int(rng.choice(block.n_rows, p=degrees / degrees.sum()))
+    col = _bits(adjacency[row])
+    col = col[int(rng.integers(len(col)))]
+    chosen = (1 << row) | (1 << col)
+    frontier = (adjacency[row] | adjacency[col]) & ~chosen
+    n_r = n_c = 1
+    col_mask = ((1 << block.n_vertices) - 1) ^ row_mask
+    while True:
+        if n_r == n_c:
+            if n_r >= 2:
+                yield (block, *block.split(chosen))
+            if n_r >= max_size:
+                return
+            side = frontier
+        else:
+            side = frontier & (col_mask if n_r > n_c else row_mask)
+        candidates = _bits(side)
+        if not candidates:
+            return
+        odd = 0
+        rest = chosen
+        while rest:
+            low = rest & -rest
+            rest ^= low
+            if (adjacency[low.bit_length() - 1] & chosen).bit_count() & 1:
+                odd |= low
+        even = chosen & ~odd
+        scores = np.array([(adjacency[w] & odd).bit_count() - (adjacency[w] & even).bit_count() for w in candidates])
+        weights = 16.0 ** np.clip(scores, -4, 4)
+        w = candidates[int(rng.choice(len(candidates), p=weights / weights.sum()))]
+        chosen |= 1 << w
+        frontier = (frontier | adjacency[w]) & ~chosen
+        if w < block.n_rows:
+            n_r += 1
+        else:
+            n_c += 1
+
+
+def _bits(mask: int) -> list[int]:
+    out = []
+    while mask:
+        low = mask & -mask
+        out.append(low.bit_length() - 1)
+        mask ^= low
+    return out
+
+
+# ------------------------------------------------------------ the drivers
+@dataclass
+class SearchOutcome:
+    """What a search over a :class:`SearchGraph` met.
+
+    ``found``: violators as (block, local rows, local cols), in the order
+    found; ``complete_up_to``: every candidate of order at most this was
+    tested (exhaustive search); ``tested``: number of candidates tested;
+    ``timed_out``: the time limit stopped the search.
+    """
+
+    found: list[tuple[Block, list[int], list[int]]] = field(default_factory=list)
+    complete_up_to: int = 1
+    tested: int = 0
+    tested_by_size: dict[int, int] = field(default_factory=dict)
+    tries: int = 0
+    timed_out: bool = False
+    nodes: int = 0
+    seconds: float = 0.0
+
+
+Test = Callable[[Block, list[int], list[int]], bool]
+
+
+def search_exhaustive(
+    graph: SearchGraph,
+    max_size: int,
+    test: Test,
+    *,
+    time_limit: float | None = None,
+    progress: bool = False,
+    max_found: int = 1,
+    desc: str = "search",
+) -> SearchOutcome:
+    """Test every connected Eulerian square submatrix of order ``2 .. max_size``, smallest first.
+
+    Stops once ``max_found`` candidates passed ``test`` (finishing nothing
+    beyond), or at the time limit; ``complete_up_to`` is the largest order
+    whose candidates were all tested.
+    """
+    clock = _Clock(time_limit)
+    outcome = SearchOutcome()
+    bar = _progress_bar(progress, total=max(max_size - 1, 0), desc=desc)
+    try:
+        for k in range(2, max_size + 1):
+            for block in graph.blocks:
+                if block.order < k:
+                    continue
+                for rows, cols in eulerian_squares(block, k, clock):
+                    outcome.tested += 1
+                    outcome.tested_by_size[k] = outcome.tested_by_size.get(k, 0) + 1
+                    if test(block, rows, cols):
+                        outcome.found.append((block, rows, cols))
+                        if len(outcome.found) >= max_found:
+                            return outcome
+            outcome.complete_up_to = k
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix(nodes=clock.nodes, tested=outcome.tested)
+    except SearchTimeout:
+        outcome.timed_out = True
+    finally:
+        outcome.nodes, outcome.seconds = clock.nodes, clock.elapsed
+        if bar is not None:
+            bar.close()
+    outcome.complete_up_to = max(outcome.complete_up_to, max_size if not outcome.timed_out else 1)
+    return outcome
+
+
+def search_random(
+    graph: SearchGraph,
+    max_size: int,
+    test: Test,
+    *,
+    seed: int | None = None,
+    tries: int | None = None,
+    time_limit: float | None = None,
+    progress: bool = False,
+    max_found: int = 1,
+    desc: str = "random search",
+) -> tuple[SearchOutcome, int]:
+    """Run ``tries`` randomized growths (:func:`random_squares`) and test every square met.
+
+    ``tries=None`` means 1000 growths, or as many as fit in ``time_limit``
+    when one is given.  Returns the outcome and the seed used (drawn afresh
+    when ``seed`` is None, so that every run can be repeated).
+    """
+    if seed is None:
+        seed = int(np.random.SeedSequence().generate_state(1)[0])
+    rng = np.random.default_rng(seed)
+    if tries is None:
+        tries = 1000 if time_limit is None else None
+    clock = _Clock(time_limit)
+    outcome = SearchOutcome(complete_up_to=1)
+    bar = _progress_bar(progress, total=tries, desc=desc)
+    try:
+        while graph.blocks and (tries is None or outcome.tries < tries):
+            if clock.expired():
+                outcome.timed_out = tries is not None
+                break
+            outcome.tries += 1
+            for block, rows, cols in random_squares(graph, max_size, rng):
+                outcome.tested += 1
+                k = len(rows)
+                outcome.tested_by_size[k] = outcome.tested_by_size.get(k, 0) + 1
+                if test(block, rows, cols):
+                    key = (id(block), tuple(rows), tuple(cols))
+                    if all((id(b), tuple(r), tuple(c)) != key for b, r, c in outcome.found):
+                        outcome.found.append((block, rows, cols))
+                    if len(outcome.found) >= max_found:
+                        return outcome, seed
+            if bar is not None:
+                bar.update(1)
+    finally:
+        outcome.seconds = clock.elapsed
+        if bar is not None:
+            bar.close()
+    return outcome, seed
+
+
+def _progress_bar(progress: bool, total: int | None, desc: str):
+    if not progress:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=desc, unit="size" if desc.endswith("sizes") else "it", leave=False)
+
+
+def nonsingular(block: Block, rows: list[int], cols: list[int]) -> bool:
+    """Test: the (local) square submatrix has a nonzero determinant."""
+    return _bareiss(block.entries(rows, cols)) != 0
+
+
+def violating(block: Block, rows: list[int], cols: list[int]) -> bool:
+    """Test: the (local) square submatrix has a determinant outside {-1, 0, 1}."""
+    return abs(_bareiss(block.entries(rows, cols))) > 1
+
+
+# ------------------------------------------------------------- public API
+def _check_size(max_size: Any, name: str = "max_size") -> int | None:
+    if max_size is None:
+        return None
+    if isinstance(max_size, bool) or not isinstance(max_size, int | np.integer) or max_size < 1:
+        raise InputError(f"{name}={max_size!r} must be a positive integer")
+    return int(max_size)
+
+
+def _trivial_verdict(A: sp.csc_array, method: str) -> TUVerdict | None:
+    """The verdict when there is nothing to search: an empty matrix, or an entry outside {-1, 0, 1}."""
+    if A.shape[0] == 0 or A.shape[1] == 0:
+        return TUVerdict(
+            "TU", method, proof="the matrix is empty: it has no square submatrix", max_size=0, message="TU (empty)"
+        )
+    bad = entry_violation(A)
+    if bad is not None:
+        return TUVerdict(
+            "NOT TU",
+            method,
+            certificate=bad,
+            max_size=1,
+            message=f"NOT TU: entry ({bad.rows[0]}, {bad.cols[0]}) = {bad.determinant} is outside {{-1, 0, 1}}",
+        )
+    return None
+
+
+def _stats(graph: SearchGraph, outcome: SearchOutcome, **extra) -> dict[str, Any]:
+    stats = {
+        "reductions": dict(graph.reductions),
+        "component_sizes": [[b.n_rows, len(b.cols)] for b in graph.blocks],
+        "tested": outcome.tested,
+        "tested_by_size": {int(k): int(v) for k, v in sorted(outcome.tested_by_size.items())},
+        "seconds": round(outcome.seconds, 6),
+        "timed_out": outcome.timed_out,
+    }
+    if outcome.nodes:
+        stats["search_nodes"] = outcome.nodes
+    stats.update(extra)
+    return stats
+
+
+def _exhaustive_verdict(A: sp.csc_array, max_size, time_limit, progress, method: str) -> TUVerdict:
+    trivial = _trivial_verdict(A, method)
+    if trivial is not None:
+        return trivial
+    graph = SearchGraph.from_matrix(A)
+    full = graph.order
+    bound = full if max_size is None else min(max_size, full)
+    outcome = search_exhaustive(graph, bound, nonsingular, time_limit=time_limit, progress=progress, desc="sizes")
+    stats = _stats(graph, outcome, complete_up_to=outcome.complete_up_to)
+    if outcome.found:
+        block, rows, cols = outcome.found[0]
+        cert = graph.certificate(block, rows, cols)
+        if abs(cert.determinant) < 2:  # lemma (e) says this cannot happen; refuse to claim anything if it does
+            raise RuntimeError(f"internal error: Eulerian submatrix {cert} has determinant {cert.determinant}")
+        return TUVerdict(
+            "NOT TU",
+            method,
+            certificate=cert,
+            max_size=cert.size,
+            stats=stats,
+            message=f"NOT TU: {cert.size} x {cert.size} submatrix with determinant {cert.determinant}",
+        )
+    reached = outcome.complete_up_to
+    if outcome.timed_out:
+        return TUVerdict(
+            "UNDECIDED",
+            method,
+            max_size=reached,
+            stats=stats,
+            message=f"UNDECIDED up to size {reached}: no violating minor of order <= {reached} "
+            f"(time limit {time_limit} s reached during order {reached + 1})",
+        )
+    if bound >= full:
+        order = min(A.shape)
+        return TUVerdict(
+            "TU",
+            method,
+            max_size=order,
+            stats=stats,
+            proof=(
+                f"exhaustive: all entries are in {{-1, 0, 1}}, and no connected Eulerian square submatrix of order "
+                f"2..{full} of the reduced matrix ({len(graph.blocks)} components) has a nonzero determinant "
+                f"({outcome.tested} tested); a smallest violating minor would be one (lemma in tumcheck.determinants), "
+                f"and no larger square submatrix exists in any component"
+            ),
+            message=f"TU: every square submatrix (orders 1..{order}) was checked",
+        )
+    return TUVerdict(
+        "UNDECIDED",
+        method,
+        max_size=bound,
+        stats=stats,
+        message=f"UNDECIDED up to size {bound}: no violating minor of order <= {bound} ({outcome.tested} candidates)",
+    )
+
+
+def exhaustive_tu(
+    M: Any, *, max_size: int | None = None, time_limit: float | None = None, progress: bool = False
+) -> TUVerdict:
+    """Decide total unimodularity by checking every square submatrix (for small matrices).
+
+    Returns ``"TU"`` only when every square submatrix was covered, ``"NOT TU"``
+    with a smallest violating minor (its exact determinant, +-2 unless an
+    entry is outside {-1, 0, 1}), or ``"UNDECIDED"`` with ``max_size`` the
+    order up to which no violator exists (when ``max_size`` is below the
+    matrix's order, or at the time limit).  Orders are searched smallest
+    first; which submatrices suffice is proved in the module docstring.
+
+    Parameters
+    ----------
+    M : matrix
+        Anything :func:`tumcheck.verdict.as_integer_matrix` accepts.
+    max_size : int, optional
+        Largest order searched (default: all).
+    time_limit : float, optional
+        Seconds; the result then says up to which order the search completed.
+    progress : bool
+        Show a tqdm bar over the orders.
+
+    >>> exhaustive_tu([[1, 1], [1, -1]]).certificate.determinant
+    -2
+    >>> r = exhaustive_tu([[1, 1, 0], [0, 1, 1], [1, 0, 1]], max_size=2)
+    >>> r.verdict, r.max_size
+    ('UNDECIDED', 2)
+    """
+    A = as_integer_matrix(M)
+    return _exhaustive_verdict(A, _check_size(max_size), time_limit, progress, "exhaustive")
+
+
+def minor_search(
+    M: Any,
+    max_size: int,
+    *,
+    method: str = "exhaustive",
+    seed: int | None = None,
+    tries: int | None = None,
+    time_limit: float | None = None,
+    progress: bool = False,
+) -> TUVerdict:
+    """Search for a square submatrix of order <= ``max_size`` with determinant outside {-1, 0, 1}.
+
+    ``method="exhaustive"`` covers every minor of order <= ``max_size``
+    (pruned as in the module docstring, smallest order first): the result is
+    ``"NOT TU"`` with a smallest violating minor, ``"UNDECIDED"`` with
+    "no violating minor up to size k", or ``"TU"`` if ``max_size`` reaches the
+    order of every component (then all minors were covered).
+
+    ``method="random"`` runs seeded randomized growths of connected
+    submatrices (:func:`random_squares`), computing the determinant of every
+    square met: ``"NOT TU"`` with the first violating minor met, or
+    ``"UNDECIDED"`` with "none found in N tries".  The same ``seed`` gives the
+    same search; ``stats["seed"]`` records the seed used.
+
+    >>> odd_cycle = [[1, 1, 0, 0, 0], [0, 1, 1, 0, 0], [0, 0, 1, 1, 0], [0, 0, 0, 1, 1], [1, 0, 0, 0, 1]]
+    >>> minor_search(odd_cycle, 5, method="random", seed=1).certificate.determinant
+    2
+    >>> minor_search(odd_cycle, 4).message
+    'UNDECIDED up to size 4: no violating minor of order <= 4 (0 candidates)'
+    """
+    A = as_integer_matrix(M)
+    max_size = _check_size(max_size)
+    if max_size is None:
+        raise InputError("minor_search needs max_size (use exhaustive_tu for a full decision)")
+    if method == "exhaustive":
+        verdict = _exhaustive_verdict(A, max_size, time_limit, progress, "det")
+        verdict.stats["search"] = "exhaustive"
+        return verdict
+    if method != "random":
+        raise InputError(f"unknown method {method!r}: expected 'exhaustive' or 'random'")
+    trivial = _trivial_verdict(A, "det")
+    if trivial is not None:
+        return trivial
+    graph = SearchGraph.from_matrix(A)
+    tries = _check_size(tries, "tries")
+    outcome, seed = search_random(
+        graph, max_size, violating, seed=seed, tries=tries, time_limit=time_limit, progress=progress
+    )
+    stats = _stats(graph, outcome, search="random", seed=seed, tries=outcome.tries)
+    if outcome.found:
+        cert = graph.certificate(*outcome.found[0])
+        return TUVerdict(
+            "NOT TU",
+            "det",
+            certificate=cert,
+            max_size=max_size,
+            stats=stats,
+            message=f"NOT TU: {cert.size} x {cert.size} submatrix with determinant {cert.determinant}",
+        )
+    return TUVerdict(
+        "UNDECIDED",
+        "det",
+        max_size=max_size,
+        stats=stats,
+        message=f"UNDECIDED: no violating minor of order <= {max_size} found in {outcome.tries} tries (seed {seed})",
+    )
