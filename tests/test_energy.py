@@ -319,21 +319,13 @@ def documented_icosphere_table():
 
 def test_documented_icosphere_table_is_reproduced():
     for k, faces, value, per_4pi, per_16pi in documented_icosphere_table():
-        if k > 5:
-            continue  # the finest row runs under the heavy marker
         v, f = icosphere(int(k))
         assert len(f) == faces
         measured = mesh_willmore_energy(v, f)
-        assert round(measured, 4) == value
-        assert round(measured / (4 * np.pi), 5) == per_4pi
-        assert round(measured / (16 * np.pi), 6) == per_16pi
-
-
-@pytest.mark.heavy
-def test_documented_icosphere_table_finest_row():
-    k, faces, value, _, _ = documented_icosphere_table()[-1]
-    v, f = icosphere(int(k))
-    assert len(f) == faces and round(mesh_willmore_energy(v, f), 4) == value
+        # The table prints rounded values: each must be within half a unit of its last digit.
+        assert abs(measured - value) <= 0.5e-4 + 1e-12
+        assert abs(measured / (4 * np.pi) - per_4pi) <= 0.5e-5 + 1e-12
+        assert abs(measured / (16 * np.pi) - per_16pi) <= 0.5e-6 + 1e-12
 
 
 def test_icosphere_energy_approaches_a_quarter_of_16_pi():

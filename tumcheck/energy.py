@@ -37,6 +37,10 @@ For lattice spaces the normal products are taken in exact integers
 0, a right-angle fold exactly ``3 |e|^2 / (2 A_e)``, and a pair folded flat
 is recognized exactly (its ``bisecting_normal`` row is NaN).
 
+References: the paper's Section 2.3 and eqs. (3)-(7); K. Polthier, "Polyhedral
+surfaces of constant mean curvature" (2002) for ``H(e)``; M. Wardetzky et al.,
+"Discrete quadratic curvature energies" (2007) for ``H_pw``.
+
 Measured values on icospheres
 -----------------------------
 Icosahedron subdivided ``k`` times (each triangle into four), vertices
