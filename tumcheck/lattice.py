@@ -323,27 +323,26 @@ class TriangleSpace:
         return self._cache[key]
 
     def _all_quadrangles(self) -> Quadrangles:
-        n_tri = self.n_triangles
-        # Flags of the unoriented triangles' positive orientation: flag id 3*(2t)+k.
-        edge = self.triangle_edges.ravel()
-        tri = np.repeat(np.arange(n_tri, dtype=np.int64), 3)
-        side = np.tile(np.arange(3, dtype=np.int64), n_tri)
-        positive_sign = np.tile(_SIDE_SIGNS[0].astype(np.int64), n_tri)
-        order = np.lexsort((tri, edge))
-        edge, tri, side, positive_sign = edge[order], tri[order], side[order], positive_sign[order]
-        # On each edge, orientation 2t + s induces the canonical direction iff
-        # its sign is +1: s = 0 if positive_sign is +1, else s = 1.
-        plus_tri = 2 * tri + (positive_sign < 0)
-        minus_tri = 2 * tri + (positive_sign > 0)
-        k = np.bincount(edge, minlength=self.n_edges)
-        start = np.cumsum(k) - k
-        per_edge = k * k
-        quad_edge = np.repeat(np.arange(self.n_edges, dtype=np.int64), per_edge)
-        local = np.arange(int(per_edge.sum()), dtype=np.int64) - np.repeat(np.cumsum(per_edge) - per_edge, per_edge)
-        kq = k[quad_edge]
-        p = start[quad_edge] + local // kq
-        m = start[quad_edge] + local % kq
-        return Quadrangles(quad_edge, plus_tri[p], minus_tri[m], side[p], side[m])
+        # Flags (t, k) of the unoriented triangles, id 3t + k, grouped by edge
+        # (a stable sort keeps them in triangle order within an edge).
+        edge_of_flag = self.triangle_edges.ravel()
+        order = np.argsort(edge_of_flag, kind="stable")
+        tri, side = np.divmod(order, 3)
+        # Orientation 2t + s induces the edge's canonical direction iff its
+        # side sign is +1; the positive orientation's sign is _SIDE_SIGNS[0].
+        reversed_by_positive = _SIDE_SIGNS[0][side] < 0
+        plus_tri = 2 * tri + reversed_by_positive
+        minus_tri = 2 * tri + ~reversed_by_positive
+        k = np.bincount(edge_of_flag, minlength=self.n_edges)
+        edge_sorted = edge_of_flag[order]
+        # Each flag is the plus member of k_e quadrangles (one per minus flag
+        # of its edge): repeat it k_e times; the minus index then runs over the
+        # edge's block of flags.
+        reps = k[edge_sorted]
+        p = np.repeat(np.arange(order.size, dtype=np.int64), reps)
+        block_start = np.cumsum(k) - k
+        m = np.arange(p.size, dtype=np.int64) - np.repeat(np.cumsum(reps) - reps - block_start[edge_sorted], reps)
+        return Quadrangles(edge_sorted[p], plus_tri[p], minus_tri[m], side[p], side[m])
 
     def flat_fold_mask(self, quads: Quadrangles) -> np.ndarray:
         """True for quadrangles whose two triangles lie folded flat (interior dihedral angle 0).

@@ -181,12 +181,19 @@ def constraint_matrix_d(space: TriangleSpace, drop_flat_folds: bool = False) -> 
     quads = space.quadrangles(drop_flat_folds=drop_flat_folds)
     n_or = space.n_oriented
     n_rows = 3 * n_or
+    nnz = n_rows + 2 * quads.size
+    # int32 indices halve the memory of the largest arrays; fine below 2^31 nonzeros.
+    index_type = np.int32 if nnz < 2**31 else np.int64
+    indices = np.empty(nnz, dtype=index_type)
+    indices[:n_rows] = np.arange(n_rows)
     a, b = quads.plus_flag, quads.minus_flag
-    quad_rows = np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1).ravel()
-    indices = np.concatenate([np.arange(n_rows, dtype=np.int64), quad_rows])
-    data = np.concatenate([np.ones(n_rows, dtype=np.int8), -np.ones(2 * quads.size, dtype=np.int8)])
+    np.minimum(a, b, out=indices[n_rows::2], casting="unsafe")
+    np.maximum(a, b, out=indices[n_rows + 1 :: 2], casting="unsafe")
+    data = np.empty(nnz, dtype=np.int8)
+    data[:n_rows] = 1
+    data[n_rows:] = -1
     indptr = np.concatenate(
-        [np.arange(0, n_rows, 3, dtype=np.int64), n_rows + 2 * np.arange(quads.size + 1, dtype=np.int64)]
+        [np.arange(0, n_rows, 3, dtype=index_type), n_rows + 2 * np.arange(quads.size + 1, dtype=index_type)]
     )
     matrix = sp.csc_array((data, indices, indptr), shape=(n_rows, n_or + quads.size))
     return LabelledMatrix(
