@@ -230,7 +230,9 @@ def test_random_search_is_sound_and_reproducible(A, seed):
     verdict = minor_search(A, 7, method="random", seed=seed, tries=30)
     assert_consistent(verdict, A)
     if brute_force(A)[0]:
-        assert verdict.verdict == "UNDECIDED"
+        assert verdict.verdict in ("UNDECIDED", "TU")
+        if verdict.verdict == "TU":  # only when nothing survives the reductions
+            assert "2-core of the row/column graph is empty" in verdict.proof
     again = minor_search(A, 7, method="random", seed=seed, tries=30)
     assert (again.verdict, again.certificate) == (verdict.verdict, verdict.certificate)
 

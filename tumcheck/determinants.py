@@ -791,7 +791,8 @@ def violating(block: Block, rows: list[int], cols: list[int]) -> bool:
 
 
 # ------------------------------------------------------------- public API
-def _check_size(max_size: Any, name: str = "max_size") -> int | None:
+def check_positive_int(max_size: Any, name: str = "max_size") -> int | None:
+    """``max_size`` as an int (``None`` stays ``None``); ``InputError`` naming ``name`` unless positive."""
     if max_size is None:
         return None
     if isinstance(max_size, bool) or not isinstance(max_size, int | np.integer) or max_size < 1:
@@ -799,7 +800,7 @@ def _check_size(max_size: Any, name: str = "max_size") -> int | None:
     return int(max_size)
 
 
-def _trivial_verdict(A: sp.csc_array, method: str) -> TUVerdict | None:
+def trivial_verdict(A: sp.csc_array, method: str) -> TUVerdict | None:
     """The verdict when there is nothing to search: an empty matrix, or an entry outside {-1, 0, 1}."""
     if A.shape[0] == 0 or A.shape[1] == 0:
         return TUVerdict(
@@ -817,10 +818,28 @@ def _trivial_verdict(A: sp.csc_array, method: str) -> TUVerdict | None:
     return None
 
 
-def _stats(graph: SearchGraph, outcome: SearchOutcome, **extra) -> dict[str, Any]:
+def reduced_away_verdict(graph: SearchGraph, A: sp.csc_array, method: str) -> TUVerdict | None:
+    """``"TU"`` when the reductions leave nothing that could hold a smallest violator, else ``None``."""
+    if graph.blocks:
+        return None
+    return TUVerdict(
+        "TU",
+        method,
+        max_size=min(A.shape),
+        stats={"reductions": dict(graph.reductions)},
+        proof="all entries are in {-1, 0, 1}, and after dropping zero and parallel lines the 2-core of the "
+        "row/column graph is empty, so no square submatrix can be a smallest violator "
+        "(lemma in tumcheck.determinants)",
+        message=f"TU: every square submatrix (orders 1..{min(A.shape)}) was covered",
+    )
+
+
+def search_stats(graph: SearchGraph, outcome: SearchOutcome, **extra) -> dict[str, Any]:
+    """JSON-friendly statistics of a search: reductions, components, candidates tested, time."""
+    largest = sorted(graph.blocks, key=lambda b: b.n_vertices, reverse=True)[:5]
     stats = {
         "reductions": dict(graph.reductions),
-        "component_sizes": [[b.n_rows, len(b.cols)] for b in graph.blocks],
+        "largest_components": [[b.n_rows, len(b.cols)] for b in largest],
         "tested": outcome.tested,
         "tested_by_size": {int(k): int(v) for k, v in sorted(outcome.tested_by_size.items())},
         "seconds": round(outcome.seconds, 6),
@@ -833,14 +852,14 @@ def _stats(graph: SearchGraph, outcome: SearchOutcome, **extra) -> dict[str, Any
 
 
 def _exhaustive_verdict(A: sp.csc_array, max_size, time_limit, progress, method: str) -> TUVerdict:
-    trivial = _trivial_verdict(A, method)
+    trivial = trivial_verdict(A, method)
     if trivial is not None:
         return trivial
     graph = SearchGraph.from_matrix(A)
     full = graph.order
     bound = full if max_size is None else min(max_size, full)
     outcome = search_exhaustive(graph, bound, nonsingular, time_limit=time_limit, progress=progress, desc="sizes")
-    stats = _stats(graph, outcome, complete_up_to=outcome.complete_up_to)
+    stats = search_stats(graph, outcome, complete_up_to=outcome.complete_up_to)
     if outcome.found:
         block, rows, cols = outcome.found[0]
         cert = graph.certificate(block, rows, cols)
@@ -918,7 +937,7 @@ def exhaustive_tu(
     ('UNDECIDED', 2)
     """
     A = as_integer_matrix(M)
-    return _exhaustive_verdict(A, _check_size(max_size), time_limit, progress, "exhaustive")
+    return _exhaustive_verdict(A, check_positive_int(max_size), time_limit, progress, "exhaustive")
 
 
 def minor_search(
@@ -952,7 +971,7 @@ def minor_search(
     'UNDECIDED up to size 4: no violating minor of order <= 4 (0 candidates)'
     """
     A = as_integer_matrix(M)
-    max_size = _check_size(max_size)
+    max_size = check_positive_int(max_size)
     if max_size is None:
         raise InputError("minor_search needs max_size (use exhaustive_tu for a full decision)")
     if method == "exhaustive":
@@ -961,15 +980,18 @@ def minor_search(
         return verdict
     if method != "random":
         raise InputError(f"unknown method {method!r}: expected 'exhaustive' or 'random'")
-    trivial = _trivial_verdict(A, "det")
+    tries = check_positive_int(tries, "tries")
+    trivial = trivial_verdict(A, "det")
     if trivial is not None:
         return trivial
     graph = SearchGraph.from_matrix(A)
-    tries = _check_size(tries, "tries")
+    trivial = reduced_away_verdict(graph, A, "det")
+    if trivial is not None:
+        return trivial
     outcome, seed = search_random(
         graph, max_size, violating, seed=seed, tries=tries, time_limit=time_limit, progress=progress
     )
-    stats = _stats(graph, outcome, search="random", seed=seed, tries=outcome.tries)
+    stats = search_stats(graph, outcome, search="random", seed=seed, tries=outcome.tries)
     if outcome.found:
         cert = graph.certificate(*outcome.found[0])
         return TUVerdict(
