@@ -197,7 +197,11 @@ def submatrix_certificate(matrix: sp.csc_array, rows: Sequence[int], cols: Seque
     """
     rows = tuple(sorted(int(i) for i in rows))
     cols = tuple(sorted(int(j) for j in cols))
-    dense = matrix[np.asarray(rows, dtype=np.int64)][:, np.asarray(cols, dtype=np.int64)].toarray()
+    r, c = np.asarray(rows, dtype=np.int64), np.asarray(cols, dtype=np.int64)
+    if matrix.shape[0] * matrix.shape[1] <= _DENSE_LIMIT:
+        dense = matrix.toarray()[np.ix_(r, c)]  # cheaper than sparse fancy indexing for small matrices
+    else:
+        dense = sp.csr_array(matrix)[r][:, c].toarray()
     entries = tuple(tuple(int(x) for x in row) for row in dense)
     return Submatrix(rows, cols, entries, _bareiss([list(r) for r in entries]))
 

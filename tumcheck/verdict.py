@@ -98,6 +98,9 @@ def as_integer_matrix(matrix: Any) -> sp.csc_array:
     """
     if hasattr(matrix, "matrix") and hasattr(matrix, "row_label"):
         matrix = matrix.matrix
+    if isinstance(matrix, sp.csc_array) and matrix.dtype == np.int64 and matrix.has_canonical_format:
+        if not matrix.nnz or matrix.data.all():
+            return matrix  # already in the output form (checkers pass their coerced matrix along)
     if isinstance(matrix, str | Path):
         path = Path(matrix)
         if not path.exists():

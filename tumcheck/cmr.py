@@ -1,0 +1,236 @@
+"""The CMR oracle: a polynomial-time TU test by Seymour decomposition.
+
+CMR (the Combinatorial Matrix Recognition library of M. Walter, K. Truemper
+and co-authors) decides total unimodularity of a 0/+-1 matrix by Seymour's
+decomposition of regular matroids (P. D. Seymour, *J. Combin. Theory Ser. B*
+28, 1980; K. Truemper, *J. Combin. Theory Ser. B* 49, 1990; Schrijver,
+*Theory of Linear and Integer Programming*, Ch. 20).  It is reached through
+the PyPI package ``passagemath-cmr``, as
+
+``Matrix_cmr_chr_sparse(MatrixSpace(ZZ, m, n, sparse=True), {(i, j): a_ij})
+.is_totally_unimodular(certificate=True, time_limit=seconds)``
+
+(module ``sage.matrix.matrix_cmr_sparse``), which returns ``(True, node)``
+with the root of a complete decomposition tree, or ``(False, (node,
+(rows, cols)))`` with the row and column indices of a submatrix whose
+determinant is not in {-1, 0, 1}, and raises ``RuntimeError("Time limit
+exceeded")`` at the time limit.
+
+:func:`cmr_tu` turns this into a :class:`~tumcheck.verdict.TUVerdict`: a
+positive answer carries the decomposition as its proof (as CMR states it; it
+is not re-checked here), a negative one CMR's submatrix, whose determinant is
+re-computed exactly with :func:`~tumcheck.determinants.bareiss_determinant`
+before "NOT TU" is reported.  The package is imported only when the oracle is
+used.
+
+Example
+-------
+>>> cmr_tu([[1, 1, 0], [0, 1, 1], [1, 0, 1]]).certificate.determinant
+2
+>>> result = cmr_tu([[1, -1, 0], [0, 1, -1]])
+>>> result.verdict, result.stats["decomposition"]["type"]
+('TU', 'GraphicNode')
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from tumcheck.determinants import exhaustive_tu, submatrix_certificate, trivial_verdict
+from tumcheck.errors import InputError
+from tumcheck.verdict import TUVerdict, as_integer_matrix
+
+__all__ = ["cmr_tu", "decomposition_tree"]
+
+# A violator CMR reports with a determinant in {-1, 0, 1} is searched for a
+# violating minor inside it only up to this order (exhaustively).
+_INNER_SEARCH_LIMIT = 16
+# The readable proof lists at most this many tree nodes (the counts cover all).
+_PROOF_LINES = 40
+
+
+@functools.cache
+def _load_cmr():
+    try:
+        from sage.matrix.matrix_cmr_sparse import Matrix_cmr_chr_sparse
+        from sage.matrix.matrix_space import MatrixSpace
+        from sage.rings.integer_ring import ZZ
+    except ImportError as exc:
+        raise InputError(
+            f"the CMR oracle needs the package passagemath-cmr (pip install passagemath-cmr): {exc}"
+        ) from None
+
+    @functools.lru_cache(maxsize=64)
+    def matrix_space(m: int, n: int):  # building a MatrixSpace costs more than a small CMR test
+        return MatrixSpace(ZZ, m, n, sparse=True)
+
+    return Matrix_cmr_chr_sparse, matrix_space
+
+
+def decomposition_tree(node: Any) -> dict[str, Any]:
+    """A CMR decomposition node as a nested dict: ``type``, ``rows``, ``cols``, ``children``.
+
+    passagemath cannot list the children of some nodes (it raises
+    ``ValueError`` for a child without rows or columns, e.g. a zero line split
+    off by a 1-sum); such a node gets ``unlisted_children`` (their number) and
+    ``note`` instead.
+    """
+    tree: dict[str, Any] = {"type": type(node).__name__, "rows": int(node.nrows()), "cols": int(node.ncols())}
+    try:
+        children = node.child_nodes()
+    except ValueError as exc:
+        tree["children"] = []
+        tree["unlisted_children"] = int(node.nchildren())
+        tree["note"] = f"passagemath could not list the children: {exc}"
+        return tree
+    tree["children"] = [decomposition_tree(child) for child in children]
+    return tree
+
+
+def _tree_lines(tree: dict[str, Any], depth: int = 0) -> list[str]:
+    unlisted = f", {tree['unlisted_children']} children not listed" if tree.get("unlisted_children") else ""
+    lines = [f"{'  ' * depth}{tree['type']} ({tree['rows']} x {tree['cols']}{unlisted})"]
+    for child in tree["children"]:
+        lines.extend(_tree_lines(child, depth + 1))
+    return lines
+
+
+def _node_counts(tree: dict[str, Any], counts: dict[str, int] | None = None) -> dict[str, int]:
+    counts = {} if counts is None else counts
+    counts[tree["type"]] = counts.get(tree["type"], 0) + 1
+    for child in tree["children"]:
+        _node_counts(child, counts)
+    return counts
+
+
+def _proof(tree: dict[str, Any]) -> str:
+    counts = _node_counts(tree)
+    lines = _tree_lines(tree)
+    shown = lines[:_PROOF_LINES] + (
+        [f"... ({len(lines) - _PROOF_LINES} more nodes)"] if len(lines) > _PROOF_LINES else []
+    )
+    summary = ", ".join(f"{n} {kind}" for kind, n in sorted(counts.items()))
+    return (
+        f"CMR's Seymour decomposition of the matrix is complete, which certifies total unimodularity "
+        f"(as CMR states it; nodes: {summary}):\n" + "\n".join(shown)
+    )
+
+
+def cmr_tu(M: Any, *, time_limit: float | None = None) -> TUVerdict:
+    """Decide total unimodularity with CMR's Seymour-decomposition test.
+
+    Returns ``"TU"`` with CMR's decomposition as ``proof`` (readable tree) and
+    ``stats["decomposition"]`` (nested dict); ``"NOT TU"`` with CMR's
+    violating submatrix as certificate, its determinant re-computed exactly;
+    ``"UNDECIDED"`` at the time limit.  An empty matrix is TU and an entry
+    outside {-1, 0, 1} is a 1 x 1 certificate, without calling CMR.
+
+    Parameters
+    ----------
+    M : matrix
+        Anything :func:`tumcheck.verdict.as_integer_matrix` accepts.
+    time_limit : float, optional
+        Seconds given to CMR (``None``: no limit).
+
+    Raises
+    ------
+    InputError
+        If ``passagemath-cmr`` is not installed, or the input is bad.
+
+    >>> cmr_tu([[1, 0], [0, 1]], time_limit=10).proof.splitlines()[1]
+    'OneSumNode (2 x 2)'
+    """
+    A = as_integer_matrix(M)
+    if time_limit is not None and not time_limit >= 0:
+        raise InputError(f"time_limit={time_limit!r} must be a non-negative number of seconds")
+    trivial = trivial_verdict(A, "cmr")
+    if trivial is not None:
+        return trivial
+    Matrix_cmr_chr_sparse, matrix_space = _load_cmr()
+    coo = sp.coo_array(A)
+    entries = dict(zip(zip(coo.row.tolist(), coo.col.tolist(), strict=True), coo.data.tolist(), strict=True))
+    m, n = A.shape
+    start = time.perf_counter()
+    matrix = Matrix_cmr_chr_sparse(matrix_space(m, n), entries)
+    limit = float("inf") if time_limit is None else float(time_limit)
+    try:
+        is_tu, certificate = matrix.is_totally_unimodular(certificate=True, time_limit=limit)
+    except RuntimeError as exc:
+        if "time limit" not in str(exc).lower():
+            raise
+        seconds = time.perf_counter() - start
+        return TUVerdict(
+            "UNDECIDED",
+            "cmr",
+            stats={"seconds": round(seconds, 6), "timed_out": True},
+            message=f"UNDECIDED: CMR reached the time limit of {time_limit} s",
+        )
+    seconds = time.perf_counter() - start
+    stats: dict[str, Any] = {"seconds": round(seconds, 6), "timed_out": False}
+
+    if is_tu:
+        tree = decomposition_tree(certificate)
+        stats["decomposition"] = tree
+        stats["decomposition_nodes"] = _node_counts(tree)
+        return TUVerdict(
+            "TU",
+            "cmr",
+            proof=_proof(tree),
+            max_size=min(m, n),
+            stats=stats,
+            message=f"TU (CMR decomposition, root {tree['type']}, {sum(stats['decomposition_nodes'].values())} nodes)",
+        )
+
+    node, submatrix = certificate
+    if node is not None:
+        stats["partial_decomposition"] = decomposition_tree(node)
+    if submatrix is None:
+        return TUVerdict(
+            "UNDECIDED",
+            "cmr",
+            stats=stats,
+            message="UNDECIDED: CMR answered 'not TU' without a violating submatrix, so nothing could be checked",
+        )
+    rows, cols = (tuple(int(i) for i in part) for part in submatrix)
+    stats["cmr_submatrix"] = {"rows": list(rows), "cols": list(cols)}
+    if len(rows) == len(cols):
+        cert = submatrix_certificate(A, rows, cols)
+        stats["cmr_submatrix"]["determinant"] = cert.determinant
+        if abs(cert.determinant) > 1:
+            return TUVerdict(
+                "NOT TU",
+                "cmr",
+                certificate=cert,
+                max_size=cert.size,
+                stats=stats,
+                message=f"NOT TU: {cert.size} x {cert.size} submatrix with determinant {cert.determinant} "
+                "(found by CMR, determinant re-computed exactly)",
+            )
+    if max(len(rows), len(cols)) <= _INNER_SEARCH_LIMIT:
+        dense = sp.csr_array(A)[np.asarray(rows, dtype=np.int64)][:, np.asarray(cols, dtype=np.int64)].toarray()
+        inner = exhaustive_tu(dense)
+        if inner.verdict == "NOT TU":
+            cert = submatrix_certificate(
+                A, [rows[i] for i in inner.certificate.rows], [cols[j] for j in inner.certificate.cols]
+            )
+            return TUVerdict(
+                "NOT TU",
+                "cmr",
+                certificate=cert,
+                max_size=cert.size,
+                stats=stats,
+                message=f"NOT TU: {cert.size} x {cert.size} submatrix with determinant {cert.determinant} "
+                "(inside the submatrix CMR reported, determinant re-computed exactly)",
+            )
+    return TUVerdict(
+        "UNDECIDED",
+        "cmr",
+        stats=stats,
+        message=f"UNDECIDED: CMR answered 'not TU', but its {len(rows)} x {len(cols)} submatrix does not check out "
+        "(no determinant outside {-1, 0, 1} found in it)",
+    )
