@@ -307,11 +307,12 @@ def test_search_sweep_specs_are_plain_seeded_and_checked():
             search_sweep(**{"shape": (1, 1, 1), "max_edge_sq": 2, **bad})
 
 
-def test_search_sweep_finds_certificates_that_check_independently(tmp_path, client):
-    sweep = search_sweep((1, 1, 1), 2, matrix="B", max_size=8, tries=300, seeds=4, base_seed=0)
+@pytest.mark.parametrize("matrix, method, max_size", [("B", "det", 8), ("D", "camion", 12)])
+def test_search_sweep_finds_certificates_that_check_independently(tmp_path, client, matrix, method, max_size):
+    sweep = search_sweep((1, 1, 1), 2, matrix=matrix, method=method, max_size=max_size, tries=300, seeds=4)
     summary = sweep.run(tmp_path, client=client, progress=False)
     assert (summary.done, summary.failed) == (4, 0)
-    matrix = build_matrix((1, 1, 1), 2, "B").matrix.toarray()
+    matrix = build_matrix((1, 1, 1), 2, matrix).matrix.toarray()
     found = 0
     for record in load_results(tmp_path).values():
         result = record["result"]
@@ -323,9 +324,14 @@ def test_search_sweep_finds_certificates_that_check_independently(tmp_path, clie
             entries = matrix[np.ix_(cert["rows"], cert["cols"])]
             assert entries.tolist() == cert["entries"]
             assert sympy.Matrix(entries.tolist()).det() == cert["determinant"] and abs(cert["determinant"]) >= 2
+            if method == "camion":
+                eulerian = result["stats"]["eulerian_submatrix"]
+                square = matrix[np.ix_(eulerian["rows"], eulerian["cols"])]
+                assert not (square.sum(axis=0) % 2).any() and not (square.sum(axis=1) % 2).any()
+                assert square.sum() % 4 == 2
         else:
             assert result["verdict"] == "UNDECIDED" and result["certificate"] is None
-    assert found >= 1  # B of the unit cube has 6 x 6 violators, which 300 tries meet
+    assert found >= 1  # B of the unit cube has 6 x 6 violators, D 9 x 9 ones; 300 tries meet some
 
 
 def test_cli_sweep_search_runs_resumes_and_reports(tmp_path, cluster, capsys):

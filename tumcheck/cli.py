@@ -88,7 +88,7 @@ def _add_sweep(sub) -> None:
     search.add_argument("--max-edge-sq", type=int, default=2, help="largest squared edge length")
     search.add_argument("--drop-flat-folds", action="store_true", help="leave out quadrangles folded flat")
     search.add_argument("--matrix", choices=["D", "B"], default="D")
-    search.add_argument("--method", choices=["det", "camion"], default="det")
+    search.add_argument("--method", choices=["camion", "det"], default="camion")
     search.add_argument("--max-size", type=int, default=20, help="largest submatrix order searched")
     search.add_argument("--tries", type=int, default=500, help="randomized growths per task")
     search.add_argument("--seeds", type=int, default=8, help="number of tasks, one seed each")

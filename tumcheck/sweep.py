@@ -333,8 +333,9 @@ def load_results(out_dir: str | Path) -> dict[str, dict]:
     return _read_store(Path(out_dir) / STORE_NAME)[0]
 
 
-def _read_store(path: Path) -> tuple[dict[str, dict], int]:
-    records: dict[str, dict] = {}
+def _read_store(path: Path, statuses_only: bool = False) -> tuple[dict[str, Any], int]:
+    """Records (or just their statuses) by key, and the number of unreadable lines."""
+    records: dict[str, Any] = {}
     unreadable = 0
     if not path.exists():
         return records, 0
@@ -349,8 +350,9 @@ def _read_store(path: Path) -> tuple[dict[str, dict], int]:
                 unreadable += 1
                 continue
             previous = records.get(key)
-            if previous is None or status == "done" or previous["status"] != "done":
-                records[key] = record
+            previous_status = previous if statuses_only or previous is None else previous["status"]
+            if previous is None or status == "done" or previous_status != "done":
+                records[key] = status if statuses_only else record
     return records, unreadable
 
 
@@ -373,7 +375,7 @@ class _Store:
             raise InputError(f"output folder {out_dir} is in use by another running sweep") from None
         try:
             self._check_manifest(task)
-            self.records, self.unreadable = _read_store(self.path)
+            self.statuses, self.unreadable = _read_store(self.path, statuses_only=True)
             self._file = self.path.open("a", encoding="ascii")
             if self.path.stat().st_size and not self.path.read_bytes().endswith(b"\n"):
                 self._file.write("\n")  # end a torn last line so the next record starts clean
@@ -569,7 +571,7 @@ def run_sweep(
             unique[key] = text
     store = _Store(out_dir, task)
     try:
-        todo = {k: t for k, t in unique.items() if store.records.get(k, {}).get("status") != "done"}
+        todo = {k: t for k, t in unique.items() if store.statuses.get(k) != "done"}
         skipped = len(unique) - len(todo)
         counts = {"done": 0, "failed": 0}
         failures: list[dict] = []
@@ -766,7 +768,7 @@ def search_sweep(
     *,
     matrix: str = "D",
     drop_flat_folds: bool = False,
-    method: str = "det",
+    method: str = "camion",
     max_size: int = 20,
     tries: int = 500,
     seeds: int = 8,
@@ -775,10 +777,10 @@ def search_sweep(
     """Randomized TU searches on B or D of one triangle space, one seed per task.
 
     Each of the ``seeds`` tasks runs ``tries`` seeded randomized growths of
-    :func:`tumcheck.determinants.minor_search` (``method="det"``: a square
-    submatrix with determinant outside {-1, 0, 1}) or
     :func:`tumcheck.camion.eulerian_search` (``method="camion"``: an Eulerian
-    square submatrix whose entry sum is 2 mod 4) up to order ``max_size``;
+    square submatrix whose entry sum is not divisible by 4) or
+    :func:`tumcheck.determinants.minor_search` (``method="det"``: a square
+    submatrix with determinant outside {-1, 0, 1}) up to order ``max_size``;
     see :func:`search_task`.  The number of tries, not a time limit, bounds each
     task, so that its result depends on its seed only.
 
@@ -820,8 +822,9 @@ def search_task(spec: dict) -> dict:
     search statistics and, for ``"NOT TU"``, the certificate (rows, columns,
     their labels, entries, determinant) together with ``checked``: what this
     task re-computed exactly from the matrix before recording the claim --
-    for ``det`` the Bareiss determinant of the submatrix (|det| >= 2), for
-    ``camion`` its even row and column sums and an entry sum of 2 mod 4.
+    the submatrix's entries and its Bareiss determinant (|det| >= 2), and for
+    ``camion`` also the Eulerian violator's even row and column sums and entry
+    sum not divisible by 4 (it is in ``stats["eulerian_submatrix"]``).
 
     >>> r = search_task({"shape": [1, 1, 1], "max_edge_sq": 2, "matrix": "B", "drop_flat_folds": False,
     ...                  "method": "det", "max_size": 6, "tries": 200, "seed": 1})
@@ -856,28 +859,37 @@ def search_task(spec: dict) -> dict:
         "search_seconds": seconds,
     }
     if verdict.verdict == "NOT TU":
-        result["certificate"], result["checked"] = _checked_certificate(labelled, verdict.certificate, method)
+        result["certificate"], result["checked"] = _checked_certificate(labelled, verdict, method)
     return result
 
 
-def _checked_certificate(labelled, certificate, method: str) -> tuple[dict, str]:
+def _checked_certificate(labelled, verdict, method: str) -> tuple[dict, str]:
     """The certificate as plain data, after re-computing from the matrix what it claims."""
     from tumcheck.determinants import bareiss_determinant
 
-    rows, cols = [int(r) for r in certificate.rows], [int(c) for c in certificate.cols]
-    entries = labelled.submatrix(rows, cols).tolist()
-    if [list(r) for r in certificate.entries] != entries:
-        raise RuntimeError(f"certificate entries differ from the matrix at rows {rows}, columns {cols}")
+    def exact(rows, cols, claimed_entries) -> tuple[list[int], list[int], list[list[int]]]:
+        rows, cols = [int(r) for r in rows], [int(c) for c in cols]
+        entries = labelled.submatrix(rows, cols).tolist()
+        if [list(r) for r in claimed_entries] != entries:
+            raise RuntimeError(f"certificate entries differ from the matrix at rows {rows}, columns {cols}")
+        return rows, cols, entries
+
+    certificate = verdict.certificate
+    rows, cols, entries = exact(certificate.rows, certificate.cols, certificate.entries)
     determinant = bareiss_determinant(entries)
-    if method == "det" or len(rows) == 1:
-        if abs(determinant) < 2 and not (len(rows) == 1 and abs(entries[0][0]) >= 2):
-            raise RuntimeError(f"certificate at rows {rows}, columns {cols} has determinant {determinant}")
-        checked = "exact determinant re-computed from the matrix"
-    else:
-        sums = [sum(r) for r in entries] + [sum(c) for c in zip(*entries, strict=True)]
-        if any(s % 2 for s in sums) or sum(map(sum, entries)) % 4 != 2:
-            raise RuntimeError(f"certificate at rows {rows}, columns {cols} is not an Eulerian violator of Camion")
-        checked = "even row and column sums and entry sum 2 mod 4 re-computed from the matrix"
+    if abs(determinant) < 2 or determinant != certificate.determinant:
+        raise RuntimeError(
+            f"certificate at rows {rows}, columns {cols} claims determinant {certificate.determinant}, "
+            f"re-computed {determinant}"
+        )
+    checked = "exact determinant re-computed from the matrix"
+    if method == "camion":
+        eulerian = verdict.stats["eulerian_submatrix"]
+        e_rows, e_cols, e_entries = exact(eulerian["rows"], eulerian["cols"], eulerian["entries"])
+        sums = [sum(r) for r in e_entries] + [sum(c) for c in zip(*e_entries, strict=True)]
+        if len(e_rows) != len(e_cols) or any(x % 2 for x in sums) or sum(map(sum, e_entries)) % 4 == 0:
+            raise RuntimeError(f"rows {e_rows}, columns {e_cols} are not an Eulerian violator of Camion's criterion")
+        checked += "; Eulerian violator's even line sums and entry sum not divisible by 4 re-computed"
     return {
         "rows": rows,
         "cols": cols,
