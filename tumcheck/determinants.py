@@ -508,50 +508,46 @@ def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list
     ESU enumeration of connected vertex sets with ``k`` rows and ``k``
     columns: the smallest vertex is the root, and a set grows only by
     vertices larger than the root from its *extension* set (neighbours of the
-    last vertex added that are not adjacent to the earlier ones).  A vertex
-    adjacent to the current set is either in the extension set now or can
-    never be added later, which gives the pruning: stop as soon as a chosen
-    vertex can no longer reach an even degree >= 2.
+    vertices added that are not adjacent to earlier ones).  A vertex adjacent
+    to the current set is either in the extension set now or can never be
+    added later.  Hence the pruning: a chosen vertex of odd degree needs one
+    more neighbour from the extension set, and the search branches on the
+    options of the most constrained such vertex only (every completion adds
+    one of them).  The set of odd-degree vertices is kept as a bit mask.
     """
     adjacency = block.adjacency
     row_mask = block.row_mask
     col_mask = ((1 << block.n_vertices) - 1) ^ row_mask
     full = 2 * k
 
-    def viable(check: int, chosen: int, usable: int) -> bool:
-        # Every vertex in ``check`` (a subset of ``chosen``) can still reach an even degree >= 2.
+    def viable(check: int, usable: int) -> bool:
+        # Every odd-degree vertex in ``check`` still has a usable neighbour.
         while check:
             low = check & -check
             check ^= low
-            neighbours = adjacency[low.bit_length() - 1]
-            degree = (neighbours & chosen).bit_count()
-            more = (neighbours & usable).bit_count()
-            if degree + more < 2 or (degree & 1 and not more):
+            if not adjacency[low.bit_length() - 1] & usable:
                 return False
         return True
 
-    def extend(chosen: int, extension: int, closed: int, n_r: int, n_c: int, check: int) -> Iterator[int]:
-        # ``check``: the chosen vertices whose degree or options changed since the parent was viable.
+    def extend(
+        chosen: int, odd: int, extension: int, closed: int, n_r: int, n_c: int, check: int
+    ) -> Iterator[tuple[int, int]]:
+        # ``check``: the odd-degree vertices whose degree or options changed since the parent was viable.
         clock.tick()
         usable = extension
         if n_r == k:
             usable &= col_mask
         if n_c == k:
             usable &= row_mask
-        if not viable(check, chosen, usable):
+        if not viable(check, usable):
             return
         size = n_r + n_c
         if size == full:
-            yield chosen  # viable with nothing usable: all degrees are even and >= 2
+            if not odd:
+                yield chosen  # connected, all degrees even (so >= 2)
             return
         if size == full - 1:
-            # One vertex is missing: it must touch exactly the chosen vertices of odd degree.
-            odd, rest = 0, chosen
-            while rest:
-                low = rest & -rest
-                rest ^= low
-                if (adjacency[low.bit_length() - 1] & chosen).bit_count() & 1:
-                    odd |= low
+            # One vertex is missing: it must touch exactly the odd-degree vertices, an even number of them.
             if odd.bit_count() & 1 or not odd:
                 return
             while usable:
@@ -560,11 +556,25 @@ def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list
                 if adjacency[low.bit_length() - 1] & chosen == odd:
                     yield chosen | low
             return
-        while usable:
-            low = usable & -usable
+        # Branch on the options of the odd-degree vertex with the fewest (all of usable if there is none):
+        # once they are all excluded, that vertex is stuck, so the remaining siblings are dead.
+        branch, fewest, rest = usable, full + 1, odd
+        while rest:
+            low = rest & -rest
+            rest ^= low
+            options = adjacency[low.bit_length() - 1] & usable
+            count = options.bit_count()
+            if count < fewest:
+                branch, fewest = options, count
+        while branch:
+            low = branch & -branch
+            branch ^= low
             usable ^= low
             neighbours = adjacency[low.bit_length() - 1]
             touched = neighbours & chosen
+            child_odd = odd ^ touched
+            if touched.bit_count() & 1:
+                child_odd |= low
             child = chosen | low
             if low & row_mask:
                 child_r, child_c, bounded = n_r + 1, n_c, n_r + 1 == k
@@ -572,20 +582,24 @@ def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list
                 child_r, child_c, bounded = n_r, n_c + 1, n_c + 1 == k
             yield from extend(
                 child,
+                child_odd,
                 usable | (neighbours & ~closed & above_root),
                 closed | neighbours,
                 child_r,
                 child_c,
-                child if bounded else touched | low,
+                child_odd if bounded else child_odd & (touched | low),
             )
-            if usable and not viable(touched, chosen, usable):
+            if usable and not viable(odd & touched, usable):
                 return
 
     for root in range(block.n_vertices):
         above_root = ~((2 << root) - 1)
         low = 1 << root
+        start = adjacency[root] & above_root
+        if start.bit_count() < 2:
+            continue  # the root needs two neighbours above it
         is_row = 1 if root < block.n_rows else 0
-        for chosen in extend(low, adjacency[root] & above_root, adjacency[root] | low, is_row, 1 - is_row, low):
+        for chosen in extend(low, 0, start, adjacency[root] | low, is_row, 1 - is_row, 0):
             yield block.split(chosen)
 
 
