@@ -76,6 +76,7 @@ def _add_sweep_options(p) -> None:
     where.add_argument("--workers", type=int, help="worker processes of a local Dask cluster (default: the cores)")
     where.add_argument("--scheduler", metavar="ADDR", help="use the Dask cluster at tcp://HOST:PORT instead")
     p.add_argument("--time-limit", type=float, help="stop waiting after this many seconds (rerun to resume)")
+    p.add_argument("--chunksize", type=int, default=1, help="tasks per Dask task (for tasks of milliseconds)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=_run_sweep)
 
@@ -94,6 +95,11 @@ def _add_sweep(sub) -> None:
     search.add_argument("--seeds", type=int, default=8, help="number of tasks, one seed each")
     search.add_argument("--base-seed", type=int, default=0, help="the task seeds derive from it")
     _add_sweep_options(search)
+    hunt = kinds.add_parser("hunt", help="the fractional-vertex hunt: one LP per task")
+    hunt.add_argument("--level", choices=["small", "default", "large"], default="small", help="triangle spaces")
+    hunt.add_argument("--seeds", type=int, default=4, help="perturbation seeds per grid point")
+    hunt.add_argument("--base-seed", type=int, default=0, help="the seeds are BASE .. BASE + SEEDS - 1")
+    _add_sweep_options(hunt)
 
 
 def _sweep_of(args):
@@ -111,6 +117,8 @@ def _sweep_of(args):
             seeds=args.seeds,
             base_seed=args.base_seed,
         )
+    if args.sweep == "hunt":
+        return sweep.hunt_sweep(args.level, seeds=args.seeds, base_seed=args.base_seed)
     raise ValueError(f"unknown sweep {args.sweep!r}")
 
 
@@ -125,6 +133,7 @@ def _run_sweep(args) -> int:
             scheduler=args.scheduler,
             progress=not args.no_progress,
             time_limit=args.time_limit,
+            chunksize=args.chunksize,
         )
     except KeyboardInterrupt as stop:
         print(stop.args[0] if stop.args else "sweep interrupted; rerun to resume", file=sys.stderr)
@@ -139,8 +148,217 @@ def _run_sweep(args) -> int:
     return 0 if summary.success else 1
 
 
+# ------------------------------------------------------------ tu, verify
+_TU_METHODS = ("holes", "camion", "det", "exhaustive", "cmr")
+_TU_HELP = """\
+The matrix is either a Matrix Market file (--matrix FILE.mtx; labels are read
+from FILE.mtx.labels.json when it exists, as written by `tumcheck build --out`)
+or, when --shape and --max-edge-sq are given, the generator's matrix of that
+triangle space (--matrix D or --matrix B).
+
+methods:
+  holes       shortest unbalanced hole found (fast; NOT TU or UNDECIDED, TU for forests)
+  camion      Eulerian submatrices violating Camion's criterion, up to --max-size
+  det         square submatrices with determinant outside {-1, 0, 1}, up to --max-size
+  exhaustive  every square submatrix (TU when all are checked; small matrices)
+  cmr         CMR's polynomial-time decomposition test (TU with its decomposition)
+
+The verdict line starts with NOT TU, TU or UNDECIDED. Exit status 0 for any
+verdict, 2 for bad input."""
+
+
+def _add_tu(sub) -> None:
+    p = sub.add_parser(
+        "tu",
+        help="decide or refute total unimodularity of a matrix",
+        description=_TU_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--matrix", required=True, metavar="FILE.mtx | D | B", help="a file, or D / B with --shape")
+    _add_space_options(p, required=False)
+    p.add_argument("--method", choices=_TU_METHODS, default="holes", help="default: holes")
+    p.add_argument("--max-size", type=int, help="largest submatrix order (needed by camion and det)")
+    p.add_argument(
+        "--search", choices=["exhaustive", "random"], default="exhaustive", help="camion and det: how to search"
+    )
+    p.add_argument("--tries", type=int, help="randomized growths (--search random)")
+    p.add_argument("--seed", type=int, help="seed of the randomized searches and of the hole search's root order")
+    p.add_argument("--time-limit", type=float, help="seconds; the search stops and reports what it has")
+    p.add_argument("--cert", metavar="OUT.json", help="write the certificate of a NOT TU verdict here")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=_run_tu)
+
+
+def _tu_matrix(args):
+    """(matrix for the checker, certificate source, labels, description) from the --matrix options."""
+    from pathlib import Path
+
+    from tumcheck.certificate import labels_file
+    from tumcheck.errors import InputError
+    from tumcheck.matrices import build_matrix
+    from tumcheck.verdict import as_integer_matrix
+
+    if args.shape is not None or args.max_edge_sq is not None:
+        if args.shape is None or args.max_edge_sq is None:
+            raise InputError("--shape and --max-edge-sq must be given together")
+        if args.matrix not in ("D", "B"):
+            raise InputError(f"with --shape, --matrix must be D or B, got {args.matrix!r}")
+        if args.drop_flat_folds and args.matrix != "D":
+            raise InputError("--drop-flat-folds applies to --matrix D only")
+        labelled = build_matrix(tuple(args.shape), args.max_edge_sq, args.matrix, drop_flat_folds=args.drop_flat_folds)
+        flat = ", flat folds dropped" if args.drop_flat_folds else ""
+        rows, cols = labelled.shape
+        description = f"{args.matrix} of {labelled.space}{flat}: {rows} x {cols}, {labelled.matrix.nnz} nonzeros"
+        return labelled, labelled, labelled, description
+    path = Path(args.matrix)
+    if args.matrix in ("D", "B") and not path.exists():
+        raise InputError(f"--matrix {args.matrix} is a generator matrix: give --shape and --max-edge-sq as well")
+    if args.drop_flat_folds:
+        raise InputError("--drop-flat-folds needs --shape, --max-edge-sq and --matrix D")
+    matrix = as_integer_matrix(path)
+    labels = labels_file(path)
+    rows, cols = matrix.shape
+    if labels is not None and (len(labels[0]), len(labels[1])) != (rows, cols):
+        raise InputError(
+            f"the labels file of {path} has {len(labels[0])} x {len(labels[1])} labels, not {rows} x {cols}"
+        )
+    return matrix, path, labels, f"{path}: {rows} x {cols}, {matrix.nnz} nonzeros"
+
+
+def _check_tu_options(args) -> None:
+    """Reject option combinations that do not fit the method, before any work is done."""
+    from tumcheck.errors import InputError
+
+    method = args.method
+    if args.max_size is not None and args.max_size < 1:
+        raise InputError(f"--max-size must be positive, got {args.max_size}")
+    if method in ("camion", "det") and args.max_size is None:
+        raise InputError(f"--method {method} needs --max-size")
+    if method == "cmr" and args.max_size is not None:
+        raise InputError("--max-size does not apply to --method cmr")
+    if method not in ("camion", "det") and (args.search != "exhaustive" or args.tries is not None):
+        raise InputError(f"--search and --tries apply to --method camion and det, not {method}")
+    if args.tries is not None and args.search != "random":
+        raise InputError("--tries needs --search random")
+    if args.seed is not None and method in ("exhaustive", "cmr"):
+        raise InputError(f"--seed does not apply to --method {method}")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise InputError(f"--time-limit must be positive, got {args.time_limit}")
+
+
+def _tu_verdict(args, matrix, labels):
+    method, progress = args.method, not args.no_progress
+    if method == "holes":
+        from tumcheck.holes import find_unbalanced_hole
+
+        return find_unbalanced_hole(
+            matrix, max_size=args.max_size, time_limit=args.time_limit, labels=labels, seed=args.seed, progress=progress
+        )
+    if method == "camion":
+        from tumcheck.camion import eulerian_search
+
+        search = eulerian_search
+    elif method == "det":
+        from tumcheck.determinants import minor_search
+
+        search = minor_search
+    elif method == "exhaustive":
+        from tumcheck.determinants import exhaustive_tu
+
+        return exhaustive_tu(matrix, max_size=args.max_size, time_limit=args.time_limit, progress=progress)
+    else:
+        from tumcheck.cmr import cmr_tu
+
+        return cmr_tu(matrix, time_limit=args.time_limit)
+    return search(
+        matrix,
+        args.max_size,
+        method=args.search,
+        seed=args.seed,
+        tries=args.tries,
+        time_limit=args.time_limit,
+        progress=progress,
+    )
+
+
+def _verdict_detail(verdict) -> str:
+    """The checker's message without a leading repetition of the verdict."""
+    head, sep, rest = verdict.message.partition(": ")
+    return rest if sep and head.startswith(verdict.verdict) else verdict.message
+
+
+def _print_submatrix(certificate, labels) -> None:
+    rows, cols = list(certificate.rows), list(certificate.cols)
+    if certificate.size > 40:
+        print(f"rows {rows}\ncolumns {cols}")
+        return
+    if hasattr(labels, "format_submatrix"):
+        print(labels.format_submatrix(rows, cols))
+        return
+    row_labels = [labels[0][r] for r in rows] if labels else [f"row {r}" for r in rows]
+    col_labels = [labels[1][c] for c in cols] if labels else [f"{c}" for c in cols]
+    print("columns: " + ", ".join(f"[{j}] {label}" for j, label in enumerate(col_labels)))
+    for entries, label in zip(certificate.entries, row_labels, strict=True):
+        print(" ".join(f"{v:+d}" if v else " 0" for v in entries) + f"   {label}")
+
+
+def _run_tu(args) -> int:
+    _check_tu_options(args)
+    matrix, source, labels, description = _tu_matrix(args)
+    print(f"matrix: {description}")
+    try:
+        verdict = _tu_verdict(args, matrix, labels)
+    except KeyboardInterrupt:
+        print("tumcheck tu: interrupted", file=sys.stderr)
+        return 130
+    method = verdict.method
+    if verdict.verdict == "NOT TU":
+        cert = verdict.certificate
+        print(f"NOT TU: {cert.size} x {cert.size} submatrix with det = {cert.determinant} (method {method})")
+        print(f"  {_verdict_detail(verdict)}")
+        _print_submatrix(cert, labels)
+    elif verdict.verdict == "TU":
+        print(f"TU (method {method}): {verdict.proof}")
+    else:
+        size = verdict.max_size if verdict.max_size is not None else args.max_size
+        bound = f"up to size {size}" if size is not None else "(no size bound)"
+        print(f"UNDECIDED {bound} (method {method}): {_verdict_detail(verdict)}")
+    if "seconds" in verdict.stats:
+        print(f"search: {verdict.stats['seconds']:.3g} s")
+    if args.cert:
+        if verdict.verdict == "NOT TU":
+            from tumcheck.certificate import write_certificate
+
+            path = write_certificate(verdict, source, args.cert)
+            print(f"certificate: {path} (check it with: tumcheck verify {path})")
+        else:
+            print(f"no certificate written: the verdict is {verdict.verdict}")
+    return 0
+
+
+def _add_verify(sub) -> None:
+    p = sub.add_parser("verify", help="re-check a certificate independently (exit status 1 if rejected)")
+    p.add_argument("certificate", metavar="CERT.json")
+    p.set_defaults(run=_run_verify)
+
+
+def _run_verify(args) -> int:
+    from tumcheck.certificate import verify_certificate
+
+    check = verify_certificate(args.certificate)
+    if check.ok:
+        print(f"OK: NOT TU confirmed, the submatrix has determinant {check.determinant}")
+        for item in check.checked:
+            print(f"  checked: {item}")
+        return 0
+    print(f"REJECTED: {check.reasons[0]}")
+    for reason in check.reasons[1:]:
+        print(f"  also: {reason}")
+    return 1
+
+
 # ------------------------------------------------------------------- main
-_COMMANDS = [_add_build, _add_reproduce, _add_sweep]
+_COMMANDS = [_add_build, _add_reproduce, _add_sweep, _add_tu, _add_verify]
 
 
 def build_parser() -> argparse.ArgumentParser:

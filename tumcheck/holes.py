@@ -462,6 +462,8 @@ def find_unbalanced_hole(
     >>> v.certificate.size, v.certificate.determinant in (-2, 2)
     (9, True)
     """
+    if progress:  # imported before the clock starts: the import alone takes tens of milliseconds
+        from tqdm.auto import tqdm
     start = time.perf_counter()
     matrix = as_integer_matrix(M)
     if max_size is not None and (int(max_size) != max_size or max_size < 1):
@@ -507,8 +509,6 @@ def find_unbalanced_hole(
     stop_reason = "every root tried" if passes == 1 else f"every root tried {passes} times"
     bar = None
     if progress:
-        from tqdm.auto import tqdm
-
         bar = tqdm(total=roots.size, desc="hole search (roots)", unit="root", delay=1.0, leave=False)
     try:
         for root in roots:
@@ -525,7 +525,7 @@ def find_unbalanced_hole(
             if bar is not None:
                 bar.update(1)
                 if best is not None:
-                    bar.set_postfix(best=len(best) // 2)
+                    bar.set_postfix(best=len(best) // 2, refresh=False)
             if best is not None and len(best) <= lower_bound:
                 stop_reason = "shortest possible hole reached"
                 break
