@@ -21,11 +21,14 @@ from tumcheck.cli import main
 from tumcheck.errors import InputError
 from tumcheck.matrices import build_matrix
 from tumcheck.sweep import (
+    HUNT_TIMING_KEYS,
     MANIFEST_NAME,
     STORE_NAME,
     _Store,
     canonical_spec,
+    describe_results,
     example_task,
+    hunt_sweep,
     load_results,
     run_sweep,
     search_sweep,
@@ -344,3 +347,20 @@ def test_cli_sweep_search_runs_resumes_and_reports(tmp_path, cluster, capsys):
     assert "3 tasks: 1 done, 2 skipped, 0 failed" in capsys.readouterr().out
     assert main(["sweep", "search", "--workers", "0", "--out", str(tmp_path)]) == 2
     assert capsys.readouterr().err.strip() == "tumcheck sweep: error: workers=0 must be a positive integer"
+
+
+def test_hunt_sweep_runs_the_fig5_lps_as_a_direct_call_would(tmp_path, client):
+    from tumcheck.fig5 import hunt_task
+
+    sweep = hunt_sweep("small", seeds=2, base_seed=0)
+    assert len({canonical_spec(s) for s in sweep.specs}) == len(sweep.specs)
+    assert {s["seed"] for s in sweep.specs} == {0, 1}
+    specs = sweep.specs[:3] + sweep.specs[-3:]
+    summary = run_sweep(sweep.task, specs, tmp_path, client=client, timing_keys=sweep.timing_keys, progress=False)
+    assert (summary.done, summary.failed) == (6, 0)
+    for record in load_results(tmp_path).values():
+        assert set(HUNT_TIMING_KEYS) <= set(record["timing"])
+        direct = to_plain(hunt_task(record["spec"]))
+        assert record["result"] == {k: v for k, v in direct.items() if k not in HUNT_TIMING_KEYS}
+    lines = describe_results("hunt", load_results(tmp_path))
+    assert lines[0].startswith("LP statuses: ") and any(line.startswith("fractional optima: ") for line in lines)

@@ -106,6 +106,8 @@ __all__ = [
     "Sweep",
     "search_sweep",
     "search_task",
+    "hunt_sweep",
+    "HUNT_TIMING_KEYS",
     "describe_results",
     "STORE_NAME",
     "MANIFEST_NAME",
@@ -759,6 +761,30 @@ def _shape(value: Any, name: str = "shape") -> list[int]:
     return shape
 
 
+HUNT_TIMING_KEYS = ("seconds", "build_seconds", "solve_seconds")
+
+
+def hunt_sweep(
+    level: str = "small", *, seeds: int = 4, base_seed: int = 0, scales: Sequence[float] | None = None
+) -> Sweep:
+    """The fractional-vertex hunt of :mod:`tumcheck.fig5`: one LP per task.
+
+    The grid is :func:`tumcheck.fig5.hunt_specs` (triangle spaces of the
+    ``level`` x boundaries x conormals x cost perturbations), with perturbation
+    seeds ``base_seed, ..., base_seed + seeds - 1``; each task carries its own
+    seed, and :func:`tumcheck.fig5.hunt_task` solves its LP with HiGHS and
+    checks the integrality of the optimum exactly.  Build and solve times go
+    to the records' ``timing``.
+    """
+    from tumcheck.fig5 import hunt_specs, hunt_task
+
+    if isinstance(base_seed, bool) or not isinstance(base_seed, int | np.integer):
+        raise InputError(f"base seed {base_seed!r} must be an integer")
+    seed_values = range(int(base_seed), int(base_seed) + _positive_int(seeds, "seeds"))
+    options = {} if scales is None else {"scales": tuple(float(x) for x in scales)}
+    return Sweep("hunt", hunt_task, hunt_specs(level, seeds=seed_values, **options), timing_keys=HUNT_TIMING_KEYS)
+
+
 _SEARCH_METHODS = ("det", "camion")
 
 
@@ -922,4 +948,32 @@ def describe_results(name: str, records: dict[str, dict]) -> list[str]:
                 f"(seed {best['spec']['seed']}, key {key})"
             )
         return lines
+    if name == "hunt":
+        return _describe_hunt(done)
     return [f"{len(done)} of {len(records)} stored tasks done"]
+
+
+def _describe_hunt(done: dict[str, dict]) -> list[str]:
+    statuses: dict[str, int] = {}
+    for record in done.values():
+        statuses[record["result"]["status"]] = statuses.get(record["result"]["status"], 0) + 1
+    lines = ["LP statuses: " + ", ".join(f"{s} {n}" for s, n in sorted(statuses.items()))]
+    optimal = [r for r in done.values() if r["result"]["status"] == "optimal"]
+    if optimal:
+        largest = max(optimal, key=lambda r: r["result"]["n_cols"])
+        lines.append(
+            f"largest LP solved: {largest['result']['n_cols']} columns "
+            f"(shape {tuple(largest['spec']['shape'])}, max_edge_sq {largest['spec']['max_edge_sq']})"
+        )
+    fractional = [r for r in optimal if not r["result"]["integral"]]
+    proved = sum(r["result"]["integral"] and r["result"]["vertex_proved"] for r in optimal)
+    lines.append(f"integral optima: {len(optimal) - len(fractional)} ({proved} with the vertex proved exactly)")
+    lines.append(f"fractional optima: {len(fractional)}")
+    for record in fractional[:5]:
+        spec, result = record["spec"], record["result"]
+        lines.append(
+            f"  {record['key']}: shape {tuple(spec['shape'])}, max_edge_sq {spec['max_edge_sq']}, "
+            f"{spec['boundary']} {spec['conormal']}, seed {spec['seed']}: {result['n_fractional']} fractional "
+            f"entries, values {', '.join(result['fractional_values'])} (vertex proved: {result['vertex_proved']})"
+        )
+    return lines
