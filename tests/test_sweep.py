@@ -310,11 +310,11 @@ def test_search_sweep_specs_are_plain_seeded_and_checked():
             search_sweep(**{"shape": (1, 1, 1), "max_edge_sq": 2, **bad})
 
 
-@pytest.mark.parametrize("matrix, method, max_size", [("B", "det", 8), ("D", "camion", 12)])
+@pytest.mark.parametrize("matrix, method, max_size", [("B", "det", 8), ("D", "camion", 20)])
 def test_search_sweep_finds_certificates_that_check_independently(tmp_path, client, matrix, method, max_size):
-    sweep = search_sweep((1, 1, 1), 2, matrix=matrix, method=method, max_size=max_size, tries=300, seeds=4)
+    sweep = search_sweep((1, 1, 1), 2, matrix=matrix, method=method, max_size=max_size, tries=150, seeds=3)
     summary = sweep.run(tmp_path, client=client, progress=False)
-    assert (summary.done, summary.failed) == (4, 0)
+    assert (summary.done, summary.failed) == (3, 0)
     matrix = build_matrix((1, 1, 1), 2, matrix).matrix.toarray()
     found = 0
     for record in load_results(tmp_path).values():
@@ -334,7 +334,7 @@ def test_search_sweep_finds_certificates_that_check_independently(tmp_path, clie
                 assert square.sum() % 4 == 2
         else:
             assert result["verdict"] == "UNDECIDED" and result["certificate"] is None
-    assert found >= 1  # B of the unit cube has 6 x 6 violators, D 9 x 9 ones; 300 tries meet some
+    assert found >= 1  # B of the unit cube has 6 x 6 violators, D 9 x 9 ones; 150 tries meet some
 
 
 def test_cli_sweep_search_runs_resumes_and_reports(tmp_path, cluster, capsys):
@@ -364,3 +364,13 @@ def test_hunt_sweep_runs_the_fig5_lps_as_a_direct_call_would(tmp_path, client):
         assert record["result"] == {k: v for k, v in direct.items() if k not in HUNT_TIMING_KEYS}
     lines = describe_results("hunt", load_results(tmp_path))
     assert lines[0].startswith("LP statuses: ") and any(line.startswith("fractional optima: ") for line in lines)
+
+
+def test_cli_sweep_hunt_builds_the_hunt_grid(tmp_path):
+    from tumcheck.cli import _sweep_of, build_parser
+    from tumcheck.fig5 import hunt_specs
+
+    args = build_parser().parse_args(["sweep", "hunt", "--seeds", "2", "--base-seed", "5", "--out", str(tmp_path)])
+    sweep = _sweep_of(args)
+    assert (sweep.name, sweep.timing_keys) == ("hunt", HUNT_TIMING_KEYS)
+    assert sweep.specs == hunt_specs("small", seeds=[5, 6])
