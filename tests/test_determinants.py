@@ -323,6 +323,30 @@ def test_sparse_and_dense_reductions_agree():
     assert graph.reductions["parallel_rows"] >= 4 and graph.reductions["parallel_cols"] >= 4
 
 
+@settings(max_examples=60, deadline=None)
+@given(ternary)
+def test_large_block_search_agrees(A):
+    """The root-by-root search used for large blocks gives the same answers as the one-mask search."""
+    import tumcheck.determinants as determinants
+
+    expected = exhaustive_tu(A)
+    limit = determinants._BITMASK_LIMIT
+    determinants._BITMASK_LIMIT = 0
+    try:
+        balls = exhaustive_tu(A)
+    finally:
+        determinants._BITMASK_LIMIT = limit
+    assert balls.verdict == expected.verdict
+    assert balls.stats.get("tested_by_size") == expected.stats.get("tested_by_size")
+    assert_consistent(balls, A)
+
+
+def test_progress_bar_runs(capsys):
+    verdict = exhaustive_tu(cycle_incidence(6), progress=True)
+    assert verdict.verdict == "TU"
+    assert minor_search(cycle_incidence(5), 5, method="random", seed=0, progress=True).verdict == "NOT TU"
+
+
 def test_reductions_keep_the_answer():
     A = np.array([[1, 1, 0, 0], [0, 1, 1, 0], [1, 0, 1, 0], [0, 0, 0, 0], [-1, -1, 0, 0]])
     graph = SearchGraph.from_matrix(sp.csc_array(A))

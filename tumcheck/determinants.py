@@ -79,6 +79,7 @@ The vertex/edge incidence matrix of a triangle (an odd cycle) is not TU:
 
 from __future__ import annotations
 
+import bisect
 import operator
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -285,16 +286,17 @@ def _two_core(A: sp.csr_array, rows: np.ndarray, cols: np.ndarray) -> tuple[np.n
 
 @dataclass
 class Block:
-    """One connected component of the reduced row/column graph, as bit masks for the search.
+    """One connected component of the reduced row/column graph.
 
     Local vertex ``v < n_rows`` is row ``rows[v]`` of the matrix, vertex
-    ``n_rows + j`` is column ``cols[j]``; ``adjacency[v]`` is the bit mask of
-    the neighbours of ``v``; ``values[i]`` maps local column ``j`` to the entry.
+    ``n_rows + j`` is column ``cols[j]``; ``neighbours[v]`` lists the
+    neighbours of ``v`` (sorted); ``values[i]`` maps local column ``j`` to the
+    entry in local row ``i``.
     """
 
     rows: np.ndarray
     cols: np.ndarray
-    adjacency: list[int]
+    neighbours: list[list[int]]
     values: list[dict[int, int]]
 
     @property
@@ -306,26 +308,19 @@ class Block:
         return len(self.rows) + len(self.cols)
 
     @property
+    def nnz(self) -> int:
+        return sum(len(v) for v in self.values)
+
+    @property
     def order(self) -> int:
         """The largest order of a square submatrix of the block."""
         return min(len(self.rows), len(self.cols))
 
-    @property
-    def row_mask(self) -> int:
-        return (1 << self.n_rows) - 1
-
-    def split(self, vertex_set: int) -> tuple[list[int], list[int]]:
-        """Local row and column indices of a vertex bit mask."""
-        rows, cols, r = [], [], self.n_rows
-        while vertex_set:
-            low = vertex_set & -vertex_set
-            v = low.bit_length() - 1
-            vertex_set ^= low
-            if v < r:
-                rows.append(v)
-            else:
-                cols.append(v - r)
-        return rows, cols
+    def split(self, vertices) -> tuple[list[int], list[int]]:
+        """Local row and column indices of an iterable of local vertex ids."""
+        r = self.n_rows
+        ordered = sorted(vertices)
+        return [v for v in ordered if v < r], [v - r for v in ordered if v >= r]
 
     def entries(self, rows: list[int], cols: list[int]) -> list[list[int]]:
         return [[self.values[i].get(j, 0) for j in cols] for i in rows]
@@ -468,14 +463,16 @@ def _make_block(sub_row, sub_col, sub_val, rows, cols, local_rows, local_cols) -
     col_pos[local_cols] = np.arange(len(local_cols))
     inside = row_pos[sub_row] >= 0
     r_idx, c_idx, vals = row_pos[sub_row[inside]], col_pos[sub_col[inside]], sub_val[inside]
+    order = np.lexsort((c_idx, r_idx))
+    r_idx, c_idx, vals = r_idx[order], c_idx[order], vals[order]
     n_rows = len(local_rows)
-    adjacency = [0] * (n_rows + len(local_cols))
+    neighbours: list[list[int]] = [[] for _ in range(n_rows + len(local_cols))]
     values: list[dict[int, int]] = [{} for _ in range(n_rows)]
     for i, j, v in zip(r_idx.tolist(), c_idx.tolist(), vals.tolist(), strict=True):
-        adjacency[i] |= 1 << (n_rows + j)
-        adjacency[n_rows + j] |= 1 << i
+        neighbours[i].append(n_rows + j)
+        neighbours[n_rows + j].append(i)  # rows arrive in increasing order: stays sorted
         values[i][j] = v
-    return Block(rows[local_rows], cols[local_cols], adjacency, values)
+    return Block(rows[local_rows], cols[local_cols], neighbours, values)
 
 
 # --------------------------------------------------- the exhaustive search
@@ -502,22 +499,44 @@ class _Clock:
         return time.perf_counter() - self.start
 
 
-def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list[int], list[int]]]:
-    """Every connected Eulerian ``k x k`` submatrix of ``block``, once each (local rows, cols).
+_BITMASK_LIMIT = 4096  # blocks with at most this many vertices are searched on one set of bit masks
 
-    ESU enumeration of connected vertex sets with ``k`` rows and ``k``
-    columns: the smallest vertex is the root, and a set grows only by
-    vertices larger than the root from its *extension* set (neighbours of the
-    vertices added that are not adjacent to earlier ones).  A vertex adjacent
-    to the current set is either in the extension set now or can never be
-    added later.  Hence the pruning: a chosen vertex of odd degree needs one
-    more neighbour from the extension set, and the search branches on the
-    options of the most constrained such vertex only (every completion adds
-    one of them).  The set of odd-degree vertices is kept as a bit mask.
-    """
-    adjacency = block.adjacency
-    row_mask = block.row_mask
-    col_mask = ((1 << block.n_vertices) - 1) ^ row_mask
+
+def _bit_masks(block: Block, vertices: list[int]) -> tuple[list[int], int]:
+    """Adjacency bit masks of the subgraph induced on sorted ``vertices`` (renumbered 0, 1, ...), and its row mask."""
+    position = {v: i for i, v in enumerate(vertices)}.get
+    neighbours = block.neighbours
+    adjacency = []
+    for v in vertices:
+        mask = 0
+        for u in neighbours[v]:
+            i = position(u)
+            if i is not None:
+                mask |= 1 << i
+        adjacency.append(mask)
+    return adjacency, (1 << bisect.bisect_left(vertices, block.n_rows)) - 1  # rows come first
+
+
+def _ball_above(block: Block, root: int, radius: int) -> list[int]:
+    """``root`` and the vertices above it reachable from it within ``radius`` steps through vertices above it."""
+    seen = {root}
+    layer = [root]
+    for _ in range(radius):
+        following = []
+        for v in layer:
+            for u in block.neighbours[v]:
+                if u > root and u not in seen:
+                    seen.add(u)
+                    following.append(u)
+        if not following:
+            break
+        layer = following
+    return sorted(seen)
+
+
+def _esu_eulerian(adjacency: list[int], row_mask: int, n_vertices: int, k: int, roots, clock: _Clock) -> Iterator[int]:
+    """ESU over bit masks: the connected Eulerian sets of ``k`` rows and ``k`` columns rooted in ``roots``."""
+    col_mask = ((1 << n_vertices) - 1) ^ row_mask
     full = 2 * k
 
     def viable(check: int, usable: int) -> bool:
@@ -529,9 +548,7 @@ def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list
                 return False
         return True
 
-    def extend(
-        chosen: int, odd: int, extension: int, closed: int, n_r: int, n_c: int, check: int
-    ) -> Iterator[tuple[int, int]]:
+    def extend(chosen: int, odd: int, extension: int, closed: int, n_r: int, n_c: int, check: int) -> Iterator[int]:
         # ``check``: the odd-degree vertices whose degree or options changed since the parent was viable.
         clock.tick()
         usable = extension
@@ -592,15 +609,47 @@ def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list
             if usable and not viable(odd & touched, usable):
                 return
 
-    for root in range(block.n_vertices):
+    for root in roots:
         above_root = ~((2 << root) - 1)
         low = 1 << root
         start = adjacency[root] & above_root
         if start.bit_count() < 2:
             continue  # the root needs two neighbours above it
-        is_row = 1 if root < block.n_rows else 0
-        for chosen in extend(low, 0, start, adjacency[root] | low, is_row, 1 - is_row, 0):
-            yield block.split(chosen)
+        is_row = 1 if low & row_mask else 0
+        yield from extend(low, 0, start, adjacency[root] | low, is_row, 1 - is_row, 0)
+
+
+def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list[int], list[int]]]:
+    """Every connected Eulerian ``k x k`` submatrix of ``block``, once each (local rows, cols).
+
+    ESU enumeration (S. Wernicke, *IEEE/ACM TCBB* 3(4), 2006) of connected
+    vertex sets with ``k`` rows and ``k`` columns: the smallest vertex is the
+    root, and a set grows only by vertices larger than the root from its
+    *extension* set (neighbours of the vertices added that are not adjacent
+    to earlier ones).  A vertex adjacent to the current set is either in the
+    extension set now or can never be added later.  Hence the pruning: a
+    chosen vertex of odd degree needs one more neighbour from the extension
+    set, and the search branches on the options of the most constrained such
+    vertex only (every completion adds one of them).  Sets are bit masks;
+    a large block is searched root by root on the ball of radius ``2k - 1``
+    above the root, which holds every set rooted there.
+    """
+    if block.n_vertices <= _BITMASK_LIMIT:
+        adjacency, row_mask = _bit_masks(block, list(range(block.n_vertices)))
+        for chosen in _esu_eulerian(adjacency, row_mask, block.n_vertices, k, range(block.n_vertices), clock):
+            yield block.split(_bits(chosen))
+        return
+    n_rows = block.n_rows
+    for root in range(block.n_vertices):
+        if sum(u > root for u in block.neighbours[root]) < 2:
+            continue  # the root needs two neighbours above it
+        ball = _ball_above(block, root, 2 * k - 1)
+        ball_rows = bisect.bisect_left(ball, n_rows)  # the ball is sorted: rows come first
+        if ball_rows < k or len(ball) - ball_rows < k:
+            continue
+        adjacency, row_mask = _bit_masks(block, ball)
+        for chosen in _esu_eulerian(adjacency, row_mask, len(ball), k, (0,), clock):
+            yield block.split(ball[i] for i in _bits(chosen))
 
 
 def random_squares(
@@ -619,43 +668,38 @@ def random_squares(
     8, 16, 64 and 1000 on D of the unit cube.)
     """
     blocks = graph.blocks
-    nnz = np.array([sum((a & b.row_mask).bit_count() for a in b.adjacency[b.n_rows :]) for b in blocks], dtype=float)
+    nnz = np.array([b.nnz for b in blocks], dtype=float)
     block = blocks[int(rng.choice(len(blocks), p=nnz / nnz.sum()))]
-    adjacency, row_mask = block.adjacency, block.row_mask
-    degrees = np.array([a.bit_count() for a in adjacency[: block.n_rows]], dtype=float)
-    row = int(rng.choice(block.n_rows, p=degrees / degrees.sum()))
-    col = _bits(adjacency[row])
-    col = col[int(rng.integers(len(col)))]
-    chosen = (1 << row) | (1 << col)
-    frontier = (adjacency[row] | adjacency[col]) & ~chosen
+    neighbours, n_rows = block.neighbours, block.n_rows
+    degrees = np.array([len(neighbours[i]) for i in range(n_rows)], dtype=float)
+    row = int(rng.choice(n_rows, p=degrees / degrees.sum()))
+    col = neighbours[row][int(rng.integers(len(neighbours[row])))]
+    degree = {row: 1, col: 1}  # degree of each chosen vertex inside the chosen set
+    frontier = (set(neighbours[row]) | set(neighbours[col])) - degree.keys()
     n_r = n_c = 1
-    col_mask = ((1 << block.n_vertices) - 1) ^ row_mask
     while True:
         if n_r == n_c:
             if n_r >= 2:
-                yield (block, *block.split(chosen))
+                yield (block, *block.split(degree))
             if n_r >= max_size:
                 return
-            side = frontier
+            candidates = sorted(frontier)
+        elif n_r > n_c:
+            candidates = sorted(w for w in frontier if w >= n_rows)
         else:
-            side = frontier & (col_mask if n_r > n_c else row_mask)
-        candidates = _bits(side)
+            candidates = sorted(w for w in frontier if w < n_rows)
         if not candidates:
             return
-        odd = 0
-        rest = chosen
-        while rest:
-            low = rest & -rest
-            rest ^= low
-            if (adjacency[low.bit_length() - 1] & chosen).bit_count() & 1:
-                odd |= low
-        even = chosen & ~odd
-        scores = np.array([(adjacency[w] & odd).bit_count() - (adjacency[w] & even).bit_count() for w in candidates])
+        scores = np.array([sum(1 if degree[u] & 1 else -1 for u in neighbours[w] if u in degree) for w in candidates])
         weights = 16.0 ** np.clip(scores, -4, 4)
         w = candidates[int(rng.choice(len(candidates), p=weights / weights.sum()))]
-        chosen |= 1 << w
-        frontier = (frontier | adjacency[w]) & ~chosen
-        if w < block.n_rows:
+        touched = [u for u in neighbours[w] if u in degree]
+        for u in touched:
+            degree[u] += 1
+        degree[w] = len(touched)
+        frontier.discard(w)
+        frontier.update(u for u in neighbours[w] if u not in degree)
+        if w < n_rows:
             n_r += 1
         else:
             n_c += 1
