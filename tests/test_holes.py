@@ -330,3 +330,11 @@ def test_d_of_the_large_box_within_a_second():
     assert verdict.stats["seconds"] < 1.0
     sub = D.submatrix(verdict.certificate.rows, verdict.certificate.cols)
     assert is_hole(sub) and abs(exact_det(sub.tolist())) == 2
+
+
+def test_zero_rows_and_leaves_are_pruned_without_losing_the_hole():
+    A = np.array([[1, 1, 0], [-1, -1, 0], [0, 0, 0], [-1, 1, 1]])  # unbalanced 2 x 2 hole, zero row, leaf column
+    verdict = find_unbalanced_hole(A)
+    assert verdict.certificate.size == 2
+    assert_valid_hole(A, verdict)
+    assert (verdict.stats["core_rows"], verdict.stats["core_columns"]) == (3, 2)

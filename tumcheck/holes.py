@@ -93,6 +93,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -125,8 +126,8 @@ class _Graph:
 
     def __init__(self, matrix: sp.csc_array):
         m, n = matrix.shape
-        coo = sp.coo_array(matrix)
-        row, col, w = coo.row.astype(np.int64), coo.col.astype(np.int64), coo.data.astype(np.int64)
+        row = matrix.indices.astype(np.int64)
+        col = np.repeat(np.arange(n, dtype=np.int64), np.diff(matrix.indptr))
         # Prune leaves until none is left: no cycle passes through them.
         alive_rows = np.ones(m, dtype=bool)
         alive_cols = np.ones(n, dtype=bool)
@@ -145,21 +146,21 @@ class _Graph:
         self.cols = np.flatnonzero(alive_cols)
         self.n_rows = self.rows.size
         self.size = self.rows.size + self.cols.size
-        row_pos = np.full(m, -1, dtype=np.int64)
-        row_pos[self.rows] = np.arange(self.rows.size)
-        col_pos = np.full(n, -1, dtype=np.int64)
-        col_pos[self.cols] = self.n_rows + np.arange(self.cols.size)
-        u, v, w = row_pos[row[keep]], col_pos[col[keep]], w[keep]
-        adjacency = sp.csr_array(
-            (np.concatenate([w, w]), (np.concatenate([u, v]), np.concatenate([v, u]))), shape=(self.size, self.size)
-        )
-        adjacency.sort_indices()
-        self.indptr = adjacency.indptr.astype(np.int64)
-        self.indices = adjacency.indices.astype(np.int64)
-        self.weight = adjacency.data.astype(np.int64)
-        # Row-major keys of the CSR entries, ascending: weight lookup by searchsorted.
-        self._keys = np.repeat(np.arange(self.size, dtype=np.int64), np.diff(self.indptr)) * self.size + self.indices
+        core = matrix if self.size == m + n else matrix[self.rows][:, self.cols]
+        core = sp.csc_array(core)
+        core.sort_indices()
+        by_row = core.tocsr()
+        by_row.sort_indices()
+        # Row nodes first (their neighbours are the columns, shifted by n_rows), then column nodes.
+        self.indptr = np.concatenate([by_row.indptr, by_row.indptr[-1] + core.indptr[1:]]).astype(np.int64)
+        self.indices = np.concatenate([by_row.indices.astype(np.int64) + self.n_rows, core.indices.astype(np.int64)])
+        self.weight = np.concatenate([by_row.data, core.data]).astype(np.int64)
         self.node_index = np.concatenate([self.rows, self.cols])
+
+    @cached_property
+    def _keys(self) -> np.ndarray:
+        """Node-major keys of the CSR entries, ascending: weight lookup by searchsorted."""
+        return np.repeat(np.arange(self.size, dtype=np.int64), np.diff(self.indptr)) * self.size + self.indices
 
     def edge_weight(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Entries on the edges ``{u, v}`` (all must be edges)."""

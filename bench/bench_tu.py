@@ -1,0 +1,165 @@
+"""Benchmark: the unbalanced-hole fast path against CMR's decomposition test, in the same run.
+
+For each case the matrix D is built once; then
+
+* **holes**: ``find_unbalanced_hole`` (search, certificate with exact Bareiss
+  determinant), ``certificate_dict`` and ``verify_certificate`` (which rebuilds
+  D from the certificate's provenance and re-checks it with sympy) -- the time
+  to a *verified* certificate, median over ``--repeats`` runs (the first, cold
+  run is reported as well);
+* **cmr**: ``tumcheck.cmr.cmr_tu`` (passagemath-cmr's Seymour decomposition
+  test) on the same matrix, once, under ``--cmr-time-limit`` seconds;
+
+and prints the ratio of the two times.  When CMR hits its limit the ratio is
+a lower bound (``>=``).
+
+Cases (targets from the project's performance goals):
+
+* ``cube``: D of the unit cube, ``max_edge_sq=2`` (192 x 448): holes <= 20 ms,
+  ratio >= 500;
+* ``large``: D of ``shape=(4, 4, 4)``, ``max_edge_sq=3`` (18,048 x 94,720):
+  holes <= 1 s, CMR under a 10-minute limit.
+
+Usage::
+
+    python bench/bench_tu.py                          # full run (CMR limit 600 s)
+    python bench/bench_tu.py --cmr-time-limit 30      # quick run
+    python bench/bench_tu.py --cases cube --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from importlib.metadata import PackageNotFoundError, version
+
+from tumcheck import __version__
+from tumcheck.certificate import certificate_dict, verify_certificate
+from tumcheck.cmr import cmr_tu
+from tumcheck.holes import find_unbalanced_hole
+from tumcheck.matrices import build_matrix
+
+CASES = {
+    "cube": {"shape": (1, 1, 1), "max_edge_sq": 2, "target_seconds": 0.020, "target_ratio": 500.0},
+    "large": {"shape": (4, 4, 4), "max_edge_sq": 3, "target_seconds": 1.0, "target_ratio": None},
+}
+
+
+def _package_version(name: str) -> str:
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return "not installed"
+
+
+def verified_certificate(D) -> dict:
+    """One run of the fast path: search, certificate, independent verification; the times of each."""
+    t0 = time.perf_counter()
+    verdict = find_unbalanced_hole(D)
+    t1 = time.perf_counter()
+    cert = certificate_dict(verdict, D)
+    t2 = time.perf_counter()
+    check = verify_certificate(cert)
+    t3 = time.perf_counter()
+    if not check.ok:
+        raise SystemExit(f"certificate rejected: {check.reasons}")
+    return {
+        "total": t3 - t0,
+        "search": t1 - t0,
+        "certificate": t2 - t1,
+        "verify": t3 - t2,
+        "size": verdict.certificate.size,
+        "determinant": check.determinant,
+        "roots": verdict.stats["roots"],
+    }
+
+
+def bench_case(name: str, spec: dict, repeats: int, cmr_time_limit: float) -> dict:
+    t = time.perf_counter()
+    D = build_matrix(spec["shape"], spec["max_edge_sq"], "D")
+    build_seconds = time.perf_counter() - t
+    rows, cols = D.shape
+    print(f"case {name}: D of {D.space}: {rows} x {cols}, nnz {D.matrix.nnz} (built in {build_seconds * 1e3:.1f} ms)")
+
+    gc.collect()
+    runs = [verified_certificate(D) for _ in range(repeats + 1)]
+    cold, warm = runs[0], runs[1:]
+    median = {key: statistics.median(r[key] for r in warm) for key in ("total", "search", "certificate", "verify")}
+    best = min(r["total"] for r in warm)
+    print(
+        f"  holes: verified certificate in {median['total'] * 1e3:.2f} ms median of {repeats} "
+        f"(min {best * 1e3:.2f}, cold {cold['total'] * 1e3:.2f}; search {median['search'] * 1e3:.2f}, "
+        f"certificate {median['certificate'] * 1e3:.2f}, verify {median['verify'] * 1e3:.2f} ms): "
+        f"{cold['size']} x {cold['size']} hole, det {cold['determinant']}, {cold['roots']} BFS root(s)"
+    )
+
+    print(f"  cmr:   cmr_tu under a {cmr_time_limit:g} s limit ...", flush=True)
+    gc.collect()
+    t = time.perf_counter()
+    verdict = cmr_tu(D, time_limit=cmr_time_limit)
+    cmr_seconds = time.perf_counter() - t
+    timed_out = bool(verdict.stats.get("timed_out"))
+    detail = verdict.message
+    if verdict.verdict == "NOT TU":
+        cert = verdict.certificate
+        detail = f"NOT TU, {cert.size} x {cert.size} submatrix, det {cert.determinant}"
+    print(f"  cmr:   {cmr_seconds:.2f} s wall ({verdict.stats.get('seconds', float('nan')):.2f} s in CMR): {detail}")
+
+    ratio = cmr_seconds / median["total"]
+    bound = ">=" if timed_out else "="
+    print(f"  ratio cmr / holes {bound} {ratio:,.0f}")
+    fast_enough = median["total"] <= spec["target_seconds"]
+    checks = [f"holes <= {spec['target_seconds'] * 1e3:g} ms: {'PASS' if fast_enough else 'FAIL'}"]
+    if spec["target_ratio"] is not None:
+        checks.append(f"ratio >= {spec['target_ratio']:g}: {'PASS' if ratio >= spec['target_ratio'] else 'FAIL'}")
+    print("  targets: " + "; ".join(checks))
+    return {
+        "case": name,
+        "shape": list(spec["shape"]),
+        "max_edge_sq": spec["max_edge_sq"],
+        "matrix": [rows, cols],
+        "nnz": int(D.matrix.nnz),
+        "build_seconds": build_seconds,
+        "holes_median_seconds": median,
+        "holes_min_seconds": best,
+        "holes_cold_seconds": cold["total"],
+        "hole_size": cold["size"],
+        "repeats": repeats,
+        "cmr_seconds": cmr_seconds,
+        "cmr_verdict": verdict.verdict,
+        "cmr_timed_out": timed_out,
+        "cmr_time_limit": cmr_time_limit,
+        "ratio": ratio,
+        "ratio_is_lower_bound": timed_out,
+        "targets": checks,
+    }
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cases", nargs="+", choices=sorted(CASES), default=["cube", "large"])
+    parser.add_argument("--cmr-time-limit", type=float, default=600.0, help="seconds for CMR per case (default 600)")
+    parser.add_argument("--repeats", type=int, default=20, help="timed runs of the hole path per case")
+    parser.add_argument("--json", help="also write the results here")
+    args = parser.parse_args(argv)
+    print(
+        f"tumcheck {__version__}, python {platform.python_version()}, numpy {_package_version('numpy')}, "
+        f"scipy {_package_version('scipy')}, sympy {_package_version('sympy')}, "
+        f"passagemath-cmr {_package_version('passagemath-cmr')}, {os.cpu_count()} cores"
+    )
+    print("command: python bench/bench_tu.py " + " ".join(sys.argv[1:] if argv is None else argv))
+    results = [bench_case(name, CASES[name], args.repeats, args.cmr_time_limit) for name in args.cases]
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
