@@ -297,6 +297,16 @@ def test_unit_cube_d_is_not_tu():
     assert (small.verdict, small.max_size) == ("UNDECIDED", 5)
 
 
+@pytest.mark.heavy
+def test_unit_cube_d_smallest_violator_is_9_by_9():
+    """Exhaustively: no violating minor of order <= 8 in D of the unit cube, and a 9 x 9 one."""
+    D = build_matrix((1, 1, 1), 2, "D")
+    verdict = minor_search(D, 9)
+    assert verdict.verdict == "NOT TU" and verdict.certificate.size == 9
+    assert verdict.stats["complete_up_to"] == 8
+    assert sympy.Matrix(D.submatrix(verdict.certificate.rows, verdict.certificate.cols)).det() in (2, -2)
+
+
 def test_time_limit_gives_undecided_with_the_bound_reached():
     D = build_matrix((1, 1, 1), 2, "D")
     verdict = exhaustive_tu(D, time_limit=0.0)

@@ -641,6 +641,7 @@ def eulerian_squares(block: Block, k: int, clock: _Clock) -> Iterator[tuple[list
         return
     n_rows = block.n_rows
     for root in range(block.n_vertices):
+        clock.tick()  # roots cost time even when they yield no search node
         if sum(u > root for u in block.neighbours[root]) < 2:
             continue  # the root needs two neighbours above it
         ball = _ball_above(block, root, 2 * k - 1)
