@@ -1,0 +1,705 @@
+"""Fig. 5 of the paper: LP relaxations at increasing richness, and the hunt for fractional optima.
+
+The paper (Section 4.3, Fig. 5) solved the relaxation (9) for a few boundary
+constraints at low resolution and found integral optima, then a fractional
+one ("two nested semi-spheres") in a richer triangle space; the copy states
+neither the resolutions nor the curves.  This module
+
+* runs a **series** (:data:`FIG5_CASES`, :func:`fig5_series`): for each case
+  the sizes, build and solve times, objective, the exact integrality report
+  (:func:`tumcheck.solve.check_integrality`), mesh statistics and a picture;
+  where the LP optimum is fractional the ILP is solved too (integrality gap);
+* **hunts** for fractional optima (:func:`hunt_task`, one LP per spec, plain
+  data in and out so a sweep runner can map it): over boundaries (planar
+  rectangles and circles, two loops, non-planar "saddle" loops), conormals,
+  dictionary richness and seeded cost perturbations (:func:`hunt_cost`);
+* **certifies** a fractional optimum (:func:`certify_fractional`,
+  :func:`verify_fractional_certificate`): the instance, the exact cost vector,
+  the HiGHS basis, the exact rational vertex, and an exact rational dual
+  solution recomputed from the basis whose Lagrangian bound equals the
+  vertex's objective -- a proof of optimality by weak duality.
+
+Costs of the hunt are rationals with a fixed denominator (``denominator``,
+default ``10**6``), so that the LP HiGHS solves and the LP the certificate
+speaks about are the same up to the float rounding of those rationals, and
+the certificate's claims are exact.
+
+>>> spec = {"shape": [1, 1, 1], "max_edge_sq": 2, "boundary": "rect:1x1", "conormal": "up", "seed": 0}
+>>> result = hunt_task(spec)
+>>> result["status"], result["integral"], result["vertex_proved"], result["n_cols"]
+('optimal', True, True, 448)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tumcheck.errors import InputError
+from tumcheck.lattice import TriangleSpace
+from tumcheck.solve import (
+    Model,
+    build_model,
+    exact_duals,
+    integrality_gap,
+    solve_lp,
+)
+
+__all__ = [
+    "FIG5_CASES",
+    "fig5_case",
+    "fig5_series",
+    "hunt_boundary",
+    "hunt_cost",
+    "hunt_task",
+    "hunt_specs",
+    "run_hunt",
+    "certify_fractional",
+    "verify_fractional_certificate",
+    "FractionalCheck",
+    "write_series_markdown",
+]
+
+DEFAULT_DENOMINATOR = 10**6
+
+# The series, in increasing richness of the triangle space.
+FIG5_CASES: list[dict[str, Any]] = [
+    {"name": "flat-2x2", "shape": [2, 2, 1], "max_edge_sq": 2, "boundary": "rect:2x2", "conormal": "inward"},
+    {"name": "cup-2x2", "shape": [2, 2, 1], "max_edge_sq": 2, "boundary": "rect:2x2", "conormal": "up"},
+    {"name": "cup-2x2-rich", "shape": [2, 2, 2], "max_edge_sq": 3, "boundary": "rect:2x2", "conormal": "up"},
+    {"name": "tube-2x2", "shape": [2, 2, 2], "max_edge_sq": 3, "boundary": "loops:2x2@0:2", "conormal": "toward"},
+    {"name": "saddle-2", "shape": [2, 2, 2], "max_edge_sq": 3, "boundary": "saddle:2", "conormal": "centroid"},
+    {"name": "dome-circle", "shape": [4, 4, 2], "max_edge_sq": 5, "boundary": "circle:2", "conormal": "up"},
+    {"name": "cup-4x4", "shape": [4, 4, 2], "max_edge_sq": 9, "boundary": "rect:4x4", "conormal": "up"},
+]
+
+
+# ============================================================== boundaries
+def _saddle_curve(width: int, z: int) -> list[tuple[int, int, int]]:
+    """The ``width x width`` square's perimeter (unit steps, counter-clockwise), two opposite corners lifted by 1."""
+    w = width
+    ring = (
+        [(x, 0) for x in range(w)]
+        + [(w, y) for y in range(w)]
+        + [(w - x, w) for x in range(w)]
+        + [(0, w - y) for y in range(w)]
+    )
+    lifted = {(w, 0), (0, w)}
+    points = [(x, y, z + (1 if (x, y) in lifted else 0)) for x, y in ring]
+    return [*points, points[0]]
+
+
+def _rule_conormals(space: TriangleSpace, curve: list[tuple[int, int, int]], rule: str) -> list[list[tuple]]:
+    """One conormal triangle per segment of a (possibly non-planar) curve, chosen by ``rule``.
+
+    ``"centroid"``: the apex nearest to the curve's centroid; ``"above"`` /
+    ``"below"``: the apex with the largest / smallest ``z``.  Ties: smaller
+    area, then smaller point id.  Exact integer comparisons (the centroid is
+    scaled by the number of points).
+    """
+    pts = np.asarray(curve[:-1], dtype=np.int64)
+    n = len(pts)
+    centroid_n = pts.sum(axis=0)  # n * centroid
+    tri = space.triangles
+    coords = space.points
+    chosen = []
+    for a, b in zip(curve[:-1], curve[1:], strict=True):
+        u, v = space.point_id(a), space.point_id(b)
+        edge = space.edge_id(u, v)
+        rows, sides = np.nonzero(space.triangle_edges == edge)
+        best = None
+        for t, k in zip(rows.tolist(), sides.tolist(), strict=True):
+            apex = int(tri[t][[2, 0, 1][k]])
+            p = coords[apex]
+            area_sq = int((np.cross(coords[v] - coords[u], p - coords[u]) ** 2).sum())
+            if rule == "centroid":
+                key0 = int(((n * p - centroid_n) ** 2).sum())
+            elif rule == "above":
+                key0 = -int(p[2])
+            elif rule == "below":
+                key0 = int(p[2])
+            else:
+                raise InputError(
+                    f"unknown conormal rule {rule!r} for a non-planar curve: expected centroid, above, below"
+                )
+            key = (key0, area_sq, apex)
+            if best is None or key < best[0]:
+                best = (key, apex)
+        if best is None:
+            raise InputError(f"segment {a}->{b} lies on no dictionary triangle")
+        chosen.append([tuple(a), tuple(b), tuple(int(c) for c in coords[best[1]])])
+    return [chosen]
+
+
+def hunt_boundary(space: TriangleSpace, boundary: str, conormal: str):
+    """A boundary from a spec: anything :func:`tumcheck.boundary.parse_boundary` reads, or ``saddle:W[@Z]``.
+
+    ``saddle:W@Z`` is the non-planar loop of :func:`_saddle_curve`; its
+    conormal triangles follow the rules ``centroid``, ``above`` or ``below``.
+
+    >>> b = hunt_boundary(TriangleSpace((2, 2, 1), 2), "saddle:2", "centroid")
+    >>> b.n_segments, b.conormal
+    (8, 'given')
+    """
+    from tumcheck.boundary import from_curves, parse_boundary
+
+    if boundary.startswith("saddle:"):
+        body = boundary[len("saddle:") :]
+        width, _, z = body.partition("@")
+        try:
+            curve = _saddle_curve(int(width), int(z or 0))
+        except ValueError:
+            raise InputError(f"bad saddle spec {boundary!r}: expected saddle:W[@Z]") from None
+        triangles = _rule_conormals(space, curve, conormal)
+        return from_curves(space, [curve], conormal_triangles=triangles, name=f"{boundary} ({conormal})")
+    return parse_boundary(space, boundary, conormal)
+
+
+# =================================================================== costs
+def hunt_cost(model: Model, perturbation: dict | None, seed: int, denominator: int = DEFAULT_DENOMINATOR) -> np.ndarray:
+    """Integer numerators ``N`` of the hunt's exact cost ``N / denominator`` (seeded, reproducible).
+
+    ``perturbation`` ``{"kind": ..., "scale": s}`` with ``w`` the model's
+    energy, ``m`` the mean of its positive entries and ``u ~ U[0, 1)`` drawn
+    from ``numpy.random.default_rng(seed)``, one per column:
+
+    * ``"none"``: ``w``;
+    * ``"additive"``: ``w + s * m * u`` (all columns, ties broken; stays >= 0);
+    * ``"relative"``: ``w * (1 + s * (2u - 1))`` (zero weights stay 0);
+    * ``"random"``: ``s * m * u``, ignoring ``w`` -- a control that probes the
+      polytope itself.
+
+    >>> from tumcheck.lattice import TriangleSpace
+    >>> from tumcheck.boundary import rectangle
+    >>> space = TriangleSpace((1, 1, 1), 2)
+    >>> model = build_model(space, rectangle(space, 1, 1, conormal="up"))
+    >>> hunt_cost(model, {"kind": "additive", "scale": 0.1}, seed=1)[:3].tolist()
+    [131566, 244321, 37057]
+    """
+    w = np.asarray(model.cost, dtype=np.float64)
+    kind = (perturbation or {}).get("kind", "none")
+    scale = float((perturbation or {}).get("scale", 0.0))
+    if scale < 0 or not np.isfinite(scale):
+        raise InputError(f"perturbation scale {scale!r} must be a finite non-negative number")
+    rng = np.random.default_rng(seed)
+    u = rng.random(model.n_cols)
+    positive = w[w > 0]
+    mean = float(positive.mean()) if positive.size else 1.0
+    if kind == "none":
+        cost = w
+    elif kind == "additive":
+        cost = w + scale * mean * u
+    elif kind == "relative":
+        cost = w * (1.0 + scale * (2.0 * u - 1.0))
+    elif kind == "random":
+        cost = scale * mean * u
+    else:
+        raise InputError(f"unknown perturbation kind {kind!r}: expected none, additive, relative, random")
+    return np.round(cost * denominator).astype(np.int64)
+
+
+# ==================================================================== hunt
+def _space_of(spec: dict) -> TriangleSpace:
+    try:
+        return TriangleSpace(tuple(spec["shape"]), int(spec["max_edge_sq"]))
+    except KeyError as exc:
+        raise InputError(f"hunt spec lacks {exc.args[0]!r}") from None
+
+
+def hunt_model(spec: dict) -> tuple[Model, np.ndarray, int]:
+    """The model of a hunt spec with its exact cost: ``(model with float cost, numerators, denominator)``."""
+    space = _space_of(spec)
+    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
+    model = build_model(space, boundary, spec.get("energy", "willmore"), "D", bool(spec.get("drop_flat_folds", False)))
+    denominator = int(spec.get("denominator", DEFAULT_DENOMINATOR))
+    numerators = hunt_cost(model, spec.get("perturbation"), int(spec.get("seed", 0)), denominator)
+    return model.with_cost(numerators / denominator), numerators, denominator
+
+
+def hunt_task(spec: dict) -> dict:
+    """Solve one LP of the hunt and report its integrality (plain data, for a sweep runner).
+
+    ``spec``: ``shape``, ``max_edge_sq``, ``boundary`` (a spec for
+    :func:`hunt_boundary`), ``conormal``, optional ``energy`` (default
+    ``"willmore"``), ``drop_flat_folds``, ``perturbation``
+    (:func:`hunt_cost`), ``seed``, ``denominator``, ``time_limit``.  A
+    boundary that cannot be built is reported with status ``"bad_input"``.
+    """
+    start = time.perf_counter()
+    base = {"spec": {k: spec[k] for k in ("shape", "max_edge_sq", "boundary", "conormal") if k in spec}}
+    try:
+        model, _, _ = hunt_model(spec)
+    except InputError as exc:
+        return {**base, "status": "bad_input", "message": str(exc), "seconds": time.perf_counter() - start}
+    result = solve_lp(model, time_limit=spec.get("time_limit"))
+    report = result.integrality
+    out = {
+        **base,
+        "status": result.status,
+        "message": result.message,
+        "objective": result.objective,
+        "n_rows": model.n_rows,
+        "n_cols": model.n_cols,
+        "integral": bool(report and report.integral),
+        "vertex_proved": bool(report and report.vertex_proved),
+        "n_fractional": len(report.exact_values) if report else None,
+        "fractional_values": [str(v) for v in report.distinct_values] if report else [],
+        "fractional_labels": [label for _, _, label in report.fractional[:12]] if report else [],
+        "check": report.message if report else None,
+        "build_seconds": model.timings.get("build", 0.0),
+        "solve_seconds": result.timings.get("solve", 0.0),
+        "seconds": time.perf_counter() - start,
+    }
+    return out
+
+
+def hunt_specs(
+    level: str = "default",
+    *,
+    seeds: Iterable[int] = range(4),
+    scales: Sequence[float] = (0.0, 0.01, 0.05, 0.2, 1.0),
+) -> list[dict]:
+    """The search grid of the hunt: spaces x boundaries x conormals x perturbations x seeds.
+
+    ``level`` ``"small"`` keeps spaces below ~20k columns, ``"default"`` goes
+    to ~300k, ``"large"`` adds the ~1.8M-column space of the benchmark.
+    Scale 0 is the unperturbed Willmore energy (one seed only).
+    """
+    spaces = {
+        "small": [([2, 2, 1], 2), ([2, 2, 1], 3), ([2, 2, 2], 2), ([2, 2, 2], 3), ([3, 3, 1], 3)],
+        "default": [([2, 2, 2], 3), ([3, 3, 1], 3), ([3, 3, 2], 3), ([2, 2, 2], 5), ([3, 3, 2], 5), ([3, 3, 3], 5)],
+        "large": [([3, 3, 2], 5), ([4, 4, 2], 5), ([4, 4, 3], 5), ([4, 4, 2], 9)],
+    }
+    if level not in spaces:
+        raise InputError(f"unknown hunt level {level!r}: expected small, default, large")
+    boundaries = [
+        ("rect:2x2", "up"),
+        ("rect:2x2", "inward"),
+        ("rect:1x1+1+1", "up"),
+        ("loops:2x2@0:1", "toward"),
+        ("loops:2x2@0:2", "toward"),
+        ("loops:2x2@0:2", "away"),
+        ("loops:2x2@0:2", "inward"),
+        ("saddle:2", "centroid"),
+        ("saddle:2", "above"),
+        ("circle:1.5+1.5+1.5", "up"),
+    ]
+    seeds = list(seeds)
+    specs = []
+    for shape, max_edge_sq in spaces[level]:
+        for boundary, conormal in boundaries:
+            for kind in ("additive", "relative"):
+                for scale in scales:
+                    if scale == 0 and kind != "additive":
+                        continue
+                    for seed in seeds if scale else seeds[:1]:
+                        specs.append(
+                            {
+                                "shape": shape,
+                                "max_edge_sq": max_edge_sq,
+                                "boundary": boundary,
+                                "conormal": conormal,
+                                "perturbation": {"kind": "none" if scale == 0 else kind, "scale": scale},
+                                "seed": int(seed),
+                            }
+                        )
+    return specs
+
+
+@dataclass
+class HuntSummary:
+    """What a hunt searched and found."""
+
+    lps_solved: int = 0
+    bad_input: int = 0
+    infeasible: int = 0
+    fractional: list[dict] = field(default_factory=list)
+    largest_n_cols: int = 0
+    largest_space: str = ""
+    seconds: float = 0.0
+
+    def __str__(self) -> str:
+        return (
+            f"{self.lps_solved} LPs solved ({self.infeasible} infeasible, {self.bad_input} specs without a boundary), "
+            f"{len(self.fractional)} fractional optima; largest space searched {self.largest_space} "
+            f"({self.largest_n_cols} columns); {self.seconds:.1f} s"
+        )
+
+
+def run_hunt(specs: Iterable[dict], out: str | Path | None = None, *, progress: bool = False) -> HuntSummary:
+    """Run :func:`hunt_task` on each spec in turn; append each result to ``out/hunt.jsonl`` if given."""
+    specs = list(specs)
+    summary = HuntSummary()
+    start = time.perf_counter()
+    store = None
+    if out is not None:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        store = open(Path(out) / "hunt.jsonl", "a")  # noqa: SIM115 -- closed below
+    iterator = specs
+    if progress:
+        from tqdm import tqdm
+
+        iterator = tqdm(specs, desc="hunt", unit="LP")
+    try:
+        for spec in iterator:
+            result = hunt_task(spec)
+            if store is not None:
+                store.write(json.dumps({"spec": spec, "result": result}) + "\n")
+                store.flush()
+            if result["status"] == "bad_input":
+                summary.bad_input += 1
+                continue
+            summary.lps_solved += 1
+            summary.infeasible += result["status"] == "infeasible"
+            if result.get("n_cols", 0) > summary.largest_n_cols:
+                summary.largest_n_cols = result["n_cols"]
+                summary.largest_space = f"shape {tuple(spec['shape'])}, max_edge_sq {spec['max_edge_sq']}"
+            if result["status"] == "optimal" and not result["integral"]:
+                summary.fractional.append({"spec": spec, "result": result})
+    finally:
+        if store is not None:
+            store.close()
+    summary.seconds = time.perf_counter() - start
+    return summary
+
+
+# =========================================================== certificates
+def _matrix_digest(model: Model) -> str:
+    """SHA-256 of D's CSC arrays (int64 indptr and indices, int8 data): pins the generator's output."""
+    A = model.matrix.matrix
+    h = hashlib.sha256()
+    for array, dtype in ((A.indptr, np.int64), (A.indices, np.int64), (A.data, np.int8)):
+        h.update(np.ascontiguousarray(array, dtype=dtype).tobytes())
+    return h.hexdigest()
+
+
+def certify_fractional(spec: dict, *, ilp_time_limit: float | None = 600.0) -> dict:
+    """Solve a hunt spec, and certify its fractional optimum exactly; returns the certificate dict.
+
+    Steps: exact cost ``N / denominator``; HiGHS dual simplex with the basis
+    kept; the exact vertex from the fractional support
+    (:func:`~tumcheck.solve.check_integrality`); exact duals ``y`` from the
+    basis (:func:`~tumcheck.solve.exact_duals`); the Lagrangian bound
+    ``y.r' + sum_j min(d_j l_j, d_j u_j)`` with ``d = c - D^T y`` must equal
+    ``c.x*``.  The ILP optimum (HiGHS, floating point) is recorded for the
+    integrality gap.  Raises ``ValueError`` if the LP optimum is integral or a
+    check fails.
+    """
+    from tumcheck import __version__
+
+    model, numerators, denominator = hunt_model(spec)
+    lp = solve_lp(model, keep_basis=True)
+    if lp.status != "optimal":
+        raise ValueError(f"LP status {lp.status}: {lp.message}")
+    report = lp.integrality
+    if report.integral or not report.vertex_proved:
+        raise ValueError(f"nothing to certify: {report.message}")
+    cost = [Fraction(int(n), denominator) for n in numerators]
+    y = exact_duals(model, lp.basis, cost)
+    vertex = report.exact_vector(lp.x)
+    check = _check_optimality(model, cost, vertex, y)
+    if not check.ok:
+        raise ValueError("exact optimality check failed: " + "; ".join(check.reasons))
+    gap, ilp = integrality_gap(model, lp, time_limit=ilp_time_limit)
+    col_status, row_status = lp.basis
+    boundary = model.boundary
+    return {
+        "kind": "tumcheck fractional LP optimum",
+        "version": __version__,
+        "statement": (
+            "x is a vertex of P = {D x = r', x_J = 1, 0 <= x <= 1} with fractional entries, and it minimizes "
+            "cost.x over P: y is a dual solution whose Lagrangian bound y.r' + sum_j min(d_j l_j, d_j u_j), "
+            "d = cost - D^T y, equals cost.x"
+        ),
+        "spec": spec,
+        "instance": {
+            "shape": list(model.space.shape),
+            "max_edge_sq": model.space.max_edge_sq,
+            "boundary": boundary.name,
+            "drop_flat_folds": bool(spec.get("drop_flat_folds", False)),
+            "n_rows": model.n_rows,
+            "n_cols": model.n_cols,
+            "nnz": int(model.matrix.matrix.nnz),
+            "matrix_sha256": _matrix_digest(model),
+            "rhs_rows": np.flatnonzero(model.rhs).tolist(),
+            "fixed_columns": model.fixed.tolist(),
+        },
+        "cost": {"denominator": denominator, "numerators": numerators.tolist()},
+        "vertex": {str(j): str(v) for j, v in vertex.items()},
+        "fractional": {
+            str(j): {"value": str(v), "label": model.col_label(j)} for j, v in sorted(report.exact_values.items())
+        },
+        "basis": {
+            "columns": np.flatnonzero(col_status == 1).tolist(),
+            "rows": np.flatnonzero(row_status == 1).tolist(),
+        },
+        "dual": {str(i): str(v) for i, v in enumerate(y) if v != 0},
+        "objective": str(check.objective),
+        "objective_float": float(check.objective),
+        "ilp": {**gap.as_dict(), "note": "ILP solved by HiGHS branch and cut in floating point (not certified)"},
+        "ilp_solution_triangles": ilp.triangles.tolist() if ilp.x is not None else None,
+    }
+
+
+@dataclass
+class FractionalCheck:
+    """Outcome of :func:`verify_fractional_certificate`: ``ok`` and the reasons it failed (if any)."""
+
+    ok: bool
+    reasons: list[str]
+    objective: Fraction | None = None
+    n_fractional: int = 0
+    support_rank: int | None = None
+
+
+def _reduced_costs(model: Model, cost: Sequence[Fraction], y: Sequence[Fraction]) -> list[Fraction]:
+    """``d = cost - D^T y`` exactly, with a common denominator and Python integers."""
+    from math import lcm
+
+    common = lcm(*(v.denominator for v in y), *(c.denominator for c in cost))
+    Y = np.array([int(v * common) for v in y], dtype=object)
+    A = model.matrix.matrix.tocsc()
+    indptr, indices, data = A.indptr, A.indices, A.data.astype(np.int64)
+    # Column sums of data * Y[indices], exactly, via object-dtype reduceat.
+    contributions = data.astype(object) * Y[indices]
+    sums = np.zeros(model.n_cols, dtype=object)
+    nonempty = np.flatnonzero(np.diff(indptr) > 0)
+    if nonempty.size:
+        sums[nonempty] = np.add.reduceat(contributions, indptr[nonempty])
+    return [Fraction(int(c * common) - int(s), common) for c, s in zip(cost, sums, strict=True)]
+
+
+def _check_optimality(
+    model: Model, cost: Sequence[Fraction], vertex: dict[int, Fraction], y: Sequence[Fraction]
+) -> FractionalCheck:
+    """Exact primal feasibility of ``vertex`` and equality of ``cost.x`` with the Lagrangian bound of ``y``."""
+    reasons = []
+    lower, upper = model.lower, model.upper
+    x = [Fraction(0)] * model.n_cols
+    for j, v in vertex.items():
+        x[j] = v
+    bad = [j for j in range(model.n_cols) if not lower[j] <= x[j] <= upper[j]]
+    if bad:
+        reasons.append(f"x[{bad[0]}] = {x[bad[0]]} is outside its bounds ({len(bad)} columns)")
+    A = model.matrix.matrix.tocsr()
+    for i in range(model.n_rows):
+        lo, hi = A.indptr[i], A.indptr[i + 1]
+        activity = sum((int(a) * x[j] for j, a in zip(A.indices[lo:hi], A.data[lo:hi], strict=True)), Fraction(0))
+        if activity != int(model.rhs[i]):
+            reasons.append(f"row {model.row_label(i)}: D x = {activity}, r' = {int(model.rhs[i])}")
+            break
+    d = _reduced_costs(model, cost, y)
+    bound = sum((y[i] * int(model.rhs[i]) for i in np.flatnonzero(model.rhs)), Fraction(0))
+    bound += sum((min(dj * int(lower[j]), dj * int(upper[j])) for j, dj in enumerate(d) if dj), Fraction(0))
+    objective = sum((cost[j] * v for j, v in vertex.items()), Fraction(0))
+    if bound != objective:
+        reasons.append(f"Lagrangian bound {bound} differs from cost.x = {objective} (difference {objective - bound})")
+    n_fractional = sum(1 for v in vertex.values() if 0 < v < 1)
+    return FractionalCheck(not reasons, reasons, objective, n_fractional)
+
+
+def verify_fractional_certificate(certificate: dict | str | Path) -> FractionalCheck:
+    """Re-check a fractional-optimum certificate from scratch, exactly.
+
+    Rebuilds D, r' and J from the instance (lattice, matrices, boundary) and
+    checks: the matrix digest and the recorded r', J; the cost is the stored
+    exact rational vector; the vertex satisfies ``D x = r'``, ``x_J = 1``,
+    ``0 <= x <= 1`` exactly and has fractional entries; the fractional support
+    columns are linearly independent (exact rank with sympy), so it is a
+    vertex; the stored dual ``y`` satisfies the basis equations (basic
+    columns have zero reduced cost, basic rows zero dual) and its Lagrangian
+    bound equals ``cost.x``, so the vertex is optimal.
+    """
+    from sympy import ZZ
+    from sympy.polys.matrices import DomainMatrix
+
+    if not isinstance(certificate, dict):
+        certificate = json.loads(Path(certificate).read_text())
+    reasons: list[str] = []
+    spec = certificate["spec"]
+    instance = certificate["instance"]
+    space = TriangleSpace(tuple(instance["shape"]), int(instance["max_edge_sq"]))
+    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
+    model = build_model(space, boundary, spec.get("energy", "willmore"), "D", bool(instance["drop_flat_folds"]))
+    if _matrix_digest(model) != instance["matrix_sha256"]:
+        reasons.append("the rebuilt D differs from the certified one (matrix_sha256)")
+    if np.flatnonzero(model.rhs).tolist() != instance["rhs_rows"]:
+        reasons.append("the rebuilt r' differs from the certified one")
+    if model.fixed.tolist() != instance["fixed_columns"]:
+        reasons.append("the rebuilt conormal triangles J differ from the certified ones")
+    if reasons:
+        return FractionalCheck(False, reasons)
+    denominator = int(certificate["cost"]["denominator"])
+    numerators = certificate["cost"]["numerators"]
+    if len(numerators) != model.n_cols:
+        return FractionalCheck(False, [f"cost has {len(numerators)} entries for {model.n_cols} columns"])
+    cost = [Fraction(int(n), denominator) for n in numerators]
+    vertex = {int(j): Fraction(v) for j, v in certificate["vertex"].items()}
+    y = [Fraction(0)] * model.n_rows
+    for i, v in certificate["dual"].items():
+        y[int(i)] = Fraction(v)
+    check = _check_optimality(model, cost, vertex, y)
+    reasons.extend(check.reasons)
+    if check.objective is not None and str(check.objective) != certificate["objective"]:
+        reasons.append(f"objective {check.objective} differs from the recorded {certificate['objective']}")
+    support = sorted(j for j, v in vertex.items() if 0 < v < 1)
+    if not support:
+        reasons.append("the vertex has no fractional entry")
+    if sorted(int(j) for j in certificate["fractional"]) != support:
+        reasons.append("the listed fractional entries differ from the vertex's")
+    A = model.matrix.matrix
+    rank = None
+    if support:
+        sub = A[:, support].tocsc()
+        rows = np.unique(sub.indices)
+        dense = sub[rows].toarray().astype(np.int64)
+        rank = DomainMatrix.from_list(dense.tolist(), ZZ).convert_to(ZZ).rank()
+        if rank != len(support):
+            reasons.append(f"fractional support columns have rank {rank} < {len(support)}: not a vertex")
+    basic_cols = certificate["basis"]["columns"]
+    basic_rows = certificate["basis"]["rows"]
+    if len(basic_cols) + len(basic_rows) != model.n_rows:
+        reasons.append(f"basis has {len(basic_cols)} + {len(basic_rows)} members for {model.n_rows} rows")
+    if not set(support) <= set(basic_cols):
+        reasons.append("a fractional entry is not basic")
+    if any(y[i] != 0 for i in basic_rows):
+        reasons.append("a basic row has a nonzero dual")
+    d = _reduced_costs(model, cost, y)
+    nonzero_basic = [j for j in basic_cols if d[j] != 0]
+    if nonzero_basic:
+        reasons.append(f"basic column {nonzero_basic[0]} has reduced cost {d[nonzero_basic[0]]} != 0")
+    return FractionalCheck(not reasons, reasons, check.objective, len(support), rank)
+
+
+# ================================================================== series
+def fig5_case(
+    case: dict,
+    out: str | Path,
+    *,
+    time_limit: float | None = None,
+    ilp_time_limit: float | None = 300.0,
+    progress: bool = False,
+) -> dict:
+    """Solve one case of the series and write its picture, mesh and statistics into ``out``.
+
+    Returns plain data: sizes, times, objective, the integrality report (how
+    many fractional entries, which exact values), mesh statistics, file names,
+    and, when fractional, the ILP comparison.
+    """
+    from tumcheck.surface import SurfaceMesh, mesh_statistics, render_png, write_mesh
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    space = _space_of(case)
+    boundary = hunt_boundary(space, case["boundary"], case.get("conormal", "inward"))
+    model = build_model(space, boundary, case.get("energy", "willmore"), progress=progress)
+    lp = solve_lp(model, time_limit=time_limit, progress=progress)
+    report = lp.integrality
+    row: dict[str, Any] = {
+        "name": case["name"],
+        "shape": list(space.shape),
+        "max_edge_sq": space.max_edge_sq,
+        "boundary": boundary.name,
+        "conormal": case.get("conormal", "inward"),
+        "n_rows": model.n_rows,
+        "n_cols": model.n_cols,
+        "n_triangle_columns": model.n_triangle_columns,
+        "n_quadrangle_columns": model.n_cols - model.n_triangle_columns,
+        "build_seconds": model.timings["build"],
+        "solve_seconds": lp.timings.get("solve", 0.0),
+        "status": lp.status,
+        "message": lp.message,
+        "objective": lp.objective,
+        "integral": bool(report and report.integral),
+        "vertex_proved": bool(report and report.vertex_proved),
+        "n_fractional": len(report.exact_values) if report else None,
+        "fractional_values": [str(v) for v in report.distinct_values] if report else [],
+        "check": report.message if report else None,
+    }
+    if lp.x is not None:
+        mesh = SurfaceMesh.from_result(lp)
+        stats = mesh_statistics(mesh)
+        row["mesh"] = stats.as_dict()
+        row["mesh_summary"] = str(stats)
+        verdict = "integral" if row["integral"] else f"{row['n_fractional']} fractional"
+        title = f"{case['name']}: {boundary.name}, {space}\nobjective {lp.objective:.4f}, {verdict}"
+        row["picture"] = render_png(mesh, out / f"{case['name']}.png", title=title).name
+        row["obj"] = write_mesh(mesh, out / f"{case['name']}.obj").name
+        row["ply"] = write_mesh(mesh, out / f"{case['name']}.ply").name
+    if lp.status == "optimal" and report is not None and not report.integral:
+        gap, _ = integrality_gap(model, lp, time_limit=ilp_time_limit, progress=progress)
+        row["gap"] = gap.as_dict()
+    return row
+
+
+def write_series_markdown(rows: list[dict], path: str | Path) -> Path:
+    """The series as a Markdown table plus one line of detail per case."""
+    lines = [
+        "# Fig. 5 series: LP relaxation (9) at increasing richness",
+        "",
+        "| case | space | boundary | rows x cols | build s | solve s | objective | result | mesh |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        objective = "-" if r["objective"] is None else f"{r['objective']:.6g}"
+        if r["status"] != "optimal":
+            result = r["status"]
+        elif r["integral"]:
+            result = "integral"
+        else:
+            result = f"FRACTIONAL: {r['n_fractional']} entries, values {', '.join(r['fractional_values'])}"
+        mesh = r.get("mesh", {})
+        mesh_text = (
+            f"chi={mesh.get('euler_characteristic')}, {mesh.get('components')} comp., "
+            f"{mesh.get('self_intersections')} self-int."
+            if mesh
+            else "-"
+        )
+        lines.append(
+            f"| {r['name']} | {tuple(r['shape'])}, max_edge_sq {r['max_edge_sq']} | {r['boundary']} ({r['conormal']}) "
+            f"| {r['n_rows']} x {r['n_cols']} | {r['build_seconds']:.2f} | {r['solve_seconds']:.2f} | {objective} "
+            f"| {result} | {mesh_text} |"
+        )
+    lines.append("")
+    for r in rows:
+        lines.append(f"- **{r['name']}**: {r['check']}")
+        if "picture" in r:
+            lines.append(f"  ![{r['name']}]({r['picture']}) mesh: {r.get('mesh_summary')}")
+        if "gap" in r:
+            g = r["gap"]
+            lines.append(
+                f"  integrality gap: LP {g['lp_objective']}, ILP {g['ilp_objective']} ({g['ilp_status']}), "
+                f"gap {g['gap']}, LP {g['lp_time']:.2f} s, ILP {g['ilp_time']:.2f} s"
+            )
+    path = Path(path)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def fig5_series(
+    out: str | Path,
+    cases: Sequence[dict] | None = None,
+    *,
+    time_limit: float | None = None,
+    ilp_time_limit: float | None = 300.0,
+    progress: bool = False,
+) -> list[dict]:
+    """Run the series (default :data:`FIG5_CASES`) into ``out``: pictures, meshes, ``fig5.json``, ``fig5.md``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for case in cases or FIG5_CASES:
+        if progress:
+            print(f"fig5: {case['name']} ...", flush=True)
+        rows.append(fig5_case(case, out, time_limit=time_limit, ilp_time_limit=ilp_time_limit, progress=progress))
+    (out / "fig5.json").write_text(json.dumps(rows, indent=1, default=str))
+    write_series_markdown(rows, out / "fig5.md")
+    return rows
