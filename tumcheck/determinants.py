@@ -22,28 +22,32 @@ of ``A`` is 2 mod 4; (d) the bipartite row/column graph of ``A`` (an edge per
 nonzero entry) is connected.  Conversely, (e) every Eulerian square 0/+-1
 matrix with nonzero determinant has an even determinant.
 
-*Proof.* (a), (c) by induction on ``n``; ``n = 1`` is impossible since the
-entries are in {-1, 0, 1}.  For ``n = 2`` the determinant is +-2 only if all
-four entries are +-1 with an odd number of -1, so the sum is +-2.  For
-``n > 2``, multiply a row by -1 if needed so that some entry, say ``a_11``, is
-1 (this keeps minimality and, as the row sum is even by (b), the sum mod 4).
-Pivoting on it gives ``C' = C - c r`` (``c``: rest of column 1, ``r``: rest of
-row 1, ``C``: the rest); ``c'_ij = a_11 a_ij - a_i1 a_1j`` is a 2 x 2 minor of
-``A``, and more generally ``det C'[I, J] = det A[{1} + I, {1} + J]``.  So
-``C'`` is a minimally non-TU 0/+-1 matrix of order ``n - 1`` with
-``det C' = det A``.  With ``R`` and ``K`` the (even) sums of row 1 and column
-1, ``sum A - sum C' = R K = 0 mod 4``.  (b): the cofactors of ``A`` are
-``(n-1)``-minors, so ``adj A`` has entries in {-1, 0, 1}, and ``A^-1 =
-adj A / det A`` is nonsingular with entries in {0, +-1/2}.  Over GF(2),
-``det A`` is even, and some cofactor is odd (``adj A != 0``), so ``A`` has rank
-``n - 1`` over GF(2) and a one-dimensional kernel.  For each column ``x`` of
-``A^-1``, ``A (2x) = 2 e_j`` gives ``A y = 0`` over GF(2) with ``y`` the support
-of ``x`` (nonzero); so all columns of ``A^-1`` have the same support ``y``, and
-as ``A^-1`` has no zero row, ``y`` is all ones: every row sum of ``A`` is even.
-The same for ``A^T`` gives the columns.  (d): if the graph were disconnected,
-``det A`` would be a product of the determinants of square proper diagonal
-blocks (or 0).  (e): the rows of an Eulerian matrix sum to 0 over GF(2), so
-its determinant is even.  QED.
+*Proof.* (a) By induction on ``n``; ``n = 1`` is impossible since the entries
+are in {-1, 0, 1}.  For ``n = 2``, ``|ad - bc| >= 2`` forces ``ad = -bc = +-1``:
+all four entries are +-1 (with an odd number of -1).  For ``n > 2``, permute
+rows and columns and multiply a row by -1 so that ``a_11 = 1`` (this keeps
+minimality and changes the determinant at most in sign).  Pivoting on it
+gives ``C' = C - c r`` (``c``: rest of column 1, ``r``: rest of row 1, ``C``:
+the rest), whose minors are ``det C'[I, J] = det A[{1} + I, {1} + J]``; in
+particular its entries are 2 x 2 minors of ``A``.  So ``C'`` is a minimally
+non-TU 0/+-1 matrix of order ``n - 1`` with ``det C' = det A``.
+(b) The cofactors of ``A`` are ``(n-1)``-minors, so ``adj A`` has entries in
+{-1, 0, 1}, and by (a) ``A^-1 = adj A / det A`` has entries in {0, +-1/2}.
+Over GF(2), ``det A`` is even while some cofactor is odd (``adj A != 0``), so
+``A`` has rank ``n - 1`` over GF(2): a one-dimensional kernel.  For column
+``x = A^-1 e_j``, ``A (2x) = 2 e_j`` gives ``A y = 0`` over GF(2) with ``y != 0``
+the support of ``x``; so all columns of ``A^-1`` have the same support, and
+as ``A^-1`` has no zero row, that support is everything: ``A 1 = 0`` over
+GF(2), i.e. every row sum of ``A`` is even.  ``A^T`` gives the columns.
+(c) Induction as in (a): ``n = 2`` has sum +-2.  Multiplying a row by -1
+changes the sum by twice the (even, by (b)) row sum, so not mod 4.  With
+``R`` and ``K`` the sums of row 1 and column 1 (even by (b)),
+``sum C' = sum C - (K - 1)(R - 1)`` and ``sum A = 1 + (R - 1) + (K - 1) + sum C``,
+so ``sum A - sum C' = R K = 0 mod 4``, and ``sum C' = 2 mod 4`` by induction.
+(d) If the graph were disconnected, ``det A`` would be 0 or a product of
+determinants of proper square diagonal blocks, all in {-1, 0, 1}.
+(e) The rows of an Eulerian matrix sum to 0 over GF(2), so its determinant
+is even.  QED.
 
 Hence a matrix with entries in {-1, 0, 1} has a violating minor of order at
 most ``k`` iff it has a *connected Eulerian* square submatrix of order at most
@@ -61,7 +65,9 @@ reductions that no smallest violator can be affected by:
 
 Within a component, connected vertex sets are enumerated once each with the
 ESU algorithm (S. Wernicke, IEEE/ACM TCBB 3(4), 2006), pruned as soon as some
-chosen row or column can no longer reach an even degree >= 2.
+chosen row or column can no longer reach an even degree (see
+:func:`eulerian_squares`).  The exhaustive Camion search in
+:mod:`tumcheck.camion` walks the same candidates and tests (c) instead.
 
 Example
 -------
