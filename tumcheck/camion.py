@@ -220,7 +220,7 @@ def eulerian_search(
             time_limit=time_limit,
             progress=progress,
             max_found=max_violators,
-            desc="sizes",
+            desc="Eulerian search",
         )
         stats = search_stats(graph, outcome, search="exhaustive", complete_up_to=outcome.complete_up_to)
     else:

@@ -753,7 +753,7 @@ def search_exhaustive(
     time_limit: float | None = None,
     progress: bool = False,
     max_found: int = 1,
-    desc: str = "search",
+    desc: str = "exhaustive search",
 ) -> SearchOutcome:
     """Test every connected Eulerian square submatrix of order ``2 .. max_size``, smallest first.
 
@@ -763,7 +763,7 @@ def search_exhaustive(
     """
     clock = _Clock(time_limit)
     outcome = SearchOutcome()
-    bar = _progress_bar(progress, total=max(max_size - 1, 0), desc=desc)
+    bar = _progress_bar(progress, total=max(max_size - 1, 0), desc=desc, unit="order")
     try:
         for k in range(2, max_size + 1):
             for block in graph.blocks:
@@ -815,7 +815,7 @@ def search_random(
         tries = 1000 if time_limit is None else None
     clock = _Clock(time_limit)
     outcome = SearchOutcome(complete_up_to=1)
-    bar = _progress_bar(progress, total=tries, desc=desc)
+    bar = _progress_bar(progress, total=tries, desc=desc, unit="try")
     try:
         while graph.blocks and (tries is None or outcome.tries < tries):
             if clock.expired():
@@ -841,12 +841,12 @@ def search_random(
     return outcome, seed
 
 
-def _progress_bar(progress: bool, total: int | None, desc: str):
+def _progress_bar(progress: bool, total: int | None, desc: str, unit: str):
     if not progress:
         return None
     from tqdm.auto import tqdm
 
-    return tqdm(total=total, desc=desc, unit="size" if desc.endswith("sizes") else "it", leave=False)
+    return tqdm(total=total, desc=desc, unit=unit, leave=False)
 
 
 def nonsingular(block: Block, rows: list[int], cols: list[int]) -> bool:
@@ -927,7 +927,7 @@ def _exhaustive_verdict(A: sp.csc_array, max_size, time_limit, progress, method:
     graph = SearchGraph.from_matrix(A)
     full = graph.order
     bound = full if max_size is None else min(max_size, full)
-    outcome = search_exhaustive(graph, bound, nonsingular, time_limit=time_limit, progress=progress, desc="sizes")
+    outcome = search_exhaustive(graph, bound, nonsingular, time_limit=time_limit, progress=progress)
     stats = search_stats(graph, outcome, complete_up_to=outcome.complete_up_to)
     if outcome.found:
         block, rows, cols = outcome.found[0]
