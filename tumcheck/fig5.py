@@ -66,6 +66,8 @@ __all__ = [
     "verify_fractional_certificate",
     "FractionalCheck",
     "write_series_markdown",
+    "write_fractional_certificate",
+    "reproduce_fig5",
 ]
 
 DEFAULT_DENOMINATOR = 10**6
@@ -703,3 +705,71 @@ def fig5_series(
     (out / "fig5.json").write_text(json.dumps(rows, indent=1, default=str))
     write_series_markdown(rows, out / "fig5.md")
     return rows
+
+
+def write_fractional_certificate(spec: dict, path: str | Path, *, ilp_time_limit: float | None = 600.0) -> Path:
+    """Certify the fractional optimum of ``spec`` (:func:`certify_fractional`), re-verify it, write JSON."""
+    certificate = certify_fractional(spec, ilp_time_limit=ilp_time_limit)
+    check = verify_fractional_certificate(certificate)
+    if not check.ok:
+        raise ValueError("certificate failed its own re-check: " + "; ".join(check.reasons))
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(certificate, indent=None, separators=(",", ":")) + "\n")
+    return path
+
+
+def reproduce_fig5(
+    out: str | Path,
+    *,
+    cases: Sequence[str] | None = None,
+    hunt: str | None = None,
+    seeds: int = 4,
+    certify: int = 0,
+    time_limit: float | None = None,
+    progress: bool = True,
+) -> dict:
+    """``tumcheck reproduce fig5``: the series, optionally a hunt, optionally certificates of what it found.
+
+    ``cases`` selects cases of :data:`FIG5_CASES` by name; ``hunt`` is a
+    :func:`hunt_specs` level (``None``: no hunt); ``certify`` certificates are
+    written to ``out/proofs/`` for the smallest fractional optima found.
+    """
+    out = Path(out)
+    chosen = list(FIG5_CASES)
+    if cases:
+        names = {c["name"]: c for c in FIG5_CASES}
+        unknown = [n for n in cases if n not in names]
+        if unknown:
+            raise InputError(f"unknown fig5 case {unknown[0]!r}: expected one of {', '.join(names)}")
+        chosen = [names[n] for n in cases]
+    rows = fig5_series(out, chosen, time_limit=time_limit, progress=progress)
+    summary: dict[str, Any] = {"series": rows, "markdown": str(out / "fig5.md")}
+    if hunt:
+        found = run_hunt(hunt_specs(hunt, seeds=range(seeds)), out / "hunt", progress=progress)
+        summary["hunt"] = {
+            "level": hunt,
+            "text": str(found),
+            "lps_solved": found.lps_solved,
+            "fractional": [f["spec"] for f in found.fractional],
+            "largest_space": found.largest_space,
+            "largest_n_cols": found.largest_n_cols,
+        }
+        certificates = []
+        smallest = sorted(found.fractional, key=lambda f: (f["result"]["n_cols"], f["result"]["n_fractional"]))
+        for k, item in enumerate(smallest[:certify]):
+            path = write_fractional_certificate(item["spec"], out / "proofs" / f"fractional-{k}.json")
+            certificates.append(str(path))
+        summary["certificates"] = certificates
+        with open(out / "fig5.md", "a") as md:
+            md.write(f"\n## Hunt ({hunt})\n\n{found}\n\n")
+            for f in found.fractional:
+                s, r = f["spec"], f["result"]
+                md.write(
+                    f"- shape {tuple(s['shape'])}, max_edge_sq {s['max_edge_sq']}, {s['boundary']} ({s['conormal']}), "
+                    f"perturbation {s['perturbation']}, seed {s['seed']}: {r['n_fractional']} fractional entries, "
+                    f"values {', '.join(r['fractional_values'][:8])}\n"
+                )
+            for path in certificates:
+                md.write(f"- certificate: {path}\n")
+    return summary
