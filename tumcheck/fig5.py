@@ -71,6 +71,7 @@ __all__ = [
 ]
 
 DEFAULT_DENOMINATOR = 10**6
+HUNT_TIME_LIMIT = 120.0
 
 # The series, in increasing richness of the triangle space.
 FIG5_CASES: list[dict[str, Any]] = [
@@ -232,8 +233,10 @@ def hunt_task(spec: dict) -> dict:
     ``spec``: ``shape``, ``max_edge_sq``, ``boundary`` (a spec for
     :func:`hunt_boundary`), ``conormal``, optional ``energy`` (default
     ``"willmore"``), ``drop_flat_folds``, ``perturbation``
-    (:func:`hunt_cost`), ``seed``, ``denominator``, ``time_limit``.  A
-    boundary that cannot be built is reported with status ``"bad_input"``.
+    (:func:`hunt_cost`), ``seed``, ``denominator``, ``time_limit`` (seconds
+    for the LP, default :data:`HUNT_TIME_LIMIT`: a few perturbed LPs make the
+    dual simplex crawl).  A boundary that cannot be built is reported with
+    status ``"bad_input"``, an LP out of time with ``"time_limit"``.
     """
     start = time.perf_counter()
     base = {"spec": {k: spec[k] for k in ("shape", "max_edge_sq", "boundary", "conormal") if k in spec}}
@@ -241,7 +244,7 @@ def hunt_task(spec: dict) -> dict:
         model, _, _ = hunt_model(spec)
     except InputError as exc:
         return {**base, "status": "bad_input", "message": str(exc), "seconds": time.perf_counter() - start}
-    result = solve_lp(model, time_limit=spec.get("time_limit"))
+    result = solve_lp(model, time_limit=spec.get("time_limit", HUNT_TIME_LIMIT))
     report = result.integrality
     out = {
         **base,
@@ -323,6 +326,7 @@ class HuntSummary:
     lps_solved: int = 0
     bad_input: int = 0
     infeasible: int = 0
+    time_limit: int = 0
     fractional: list[dict] = field(default_factory=list)
     largest_n_cols: int = 0
     largest_space: str = ""
@@ -330,7 +334,8 @@ class HuntSummary:
 
     def __str__(self) -> str:
         return (
-            f"{self.lps_solved} LPs solved ({self.infeasible} infeasible, {self.bad_input} specs without a boundary), "
+            f"{self.lps_solved} LPs solved ({self.infeasible} infeasible, {self.time_limit} out of time, "
+            f"{self.bad_input} specs without a boundary), "
             f"{len(self.fractional)} fractional optima; largest space searched {self.largest_space} "
             f"({self.largest_n_cols} columns); {self.seconds:.1f} s"
         )
@@ -361,6 +366,7 @@ def run_hunt(specs: Iterable[dict], out: str | Path | None = None, *, progress: 
                 continue
             summary.lps_solved += 1
             summary.infeasible += result["status"] == "infeasible"
+            summary.time_limit += result["status"] == "time_limit"
             if result.get("n_cols", 0) > summary.largest_n_cols:
                 summary.largest_n_cols = result["n_cols"]
                 summary.largest_space = f"shape {tuple(spec['shape'])}, max_edge_sq {spec['max_edge_sq']}"
