@@ -23,7 +23,7 @@ from pathlib import Path
 
 from tumcheck import __version__
 
-__all__ = ["Table", "Section", "write_report", "markdown_table"]
+__all__ = ["Table", "Section", "write_report", "markdown_table", "markdown_html"]
 
 
 @dataclass
@@ -50,6 +50,7 @@ class Section:
     figures: Sequence[tuple[str | Path, str]] = ()
     links: Sequence[tuple[str | Path, str]] = ()
     preformatted: Sequence[str] = ()
+    html: str = ""
     anchor: str = field(default="")
 
 
@@ -64,6 +65,34 @@ def markdown_table(table: Table) -> str:
     lines = ["| " + " | ".join(map(str, table.header)) + " |", "| " + " | ".join("---" for _ in table.header) + " |"]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in table.rows]
     return "\n".join(lines)
+
+
+def markdown_html(markdown: str, base: str = "") -> str:
+    """Render Markdown (with tables) to HTML; relative links and images get the prefix ``base``.
+
+    The reproductions write Markdown beside their pictures; the report lives
+    one folder up, so their relative paths are re-rooted.
+
+    >>> print(markdown_html("![fig](a.png) [cert](c/x.json) [web](https://x.org)", base="theorem1"))
+    <p><img src="theorem1/a.png" alt="fig" /> <a href="theorem1/c/x.json">cert</a> <a href="https://x.org">web</a></p>
+    """
+    from markdown_it import MarkdownIt
+
+    parser = MarkdownIt("commonmark", {"html": False}).enable("table")
+    tokens = parser.parse(markdown)
+
+    def rebase(url: str) -> str:
+        if not base or not url or url.startswith(("#", "/")) or "://" in url or url.startswith("mailto:"):
+            return url
+        return f"{base.rstrip('/')}/{url}"
+
+    for token in tokens:
+        for child in token.children or ():
+            if child.type == "image":
+                child.attrSet("src", rebase(str(child.attrGet("src"))))
+            elif child.type == "link_open":
+                child.attrSet("href", rebase(str(child.attrGet("href"))))
+    return parser.renderer.render(tokens, parser.options, {}).strip()
 
 
 def _relative(path: str | Path, root: Path) -> str:
@@ -89,6 +118,7 @@ th { background: #eef; } caption { caption-side: top; font-style: italic; paddin
 pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
 figure { display: inline-block; margin: 0.5em; } figure img { max-width: 32em; border: 1px solid #ddd; }
 figcaption { font-size: 0.85em; color: #555; } nav a { margin-right: 1em; }
+.md img { max-width: 32em; border: 1px solid #ddd; }
 """
 
 
@@ -111,6 +141,8 @@ def write_report(out_dir: str | Path, title: str, sections: Sequence[Section], f
         parts.append(f"<h2 id='{anchor}'>{html.escape(section.title)}</h2>")
         parts += [f"<p>{html.escape(p)}</p>" for p in section.paragraphs]
         parts += [f"<pre>{html.escape(block)}</pre>" for block in section.preformatted]
+        if section.html:
+            parts.append(f"<div class='md'>{section.html}</div>")
         parts += [_table_html(t) for t in section.tables]
         for path, caption in section.figures:
             src = html.escape(_relative(path, root))
