@@ -17,11 +17,13 @@ import pytest
 import sympy
 from distributed import Client, LocalCluster
 
+from tumcheck.certificate import verify_certificate
 from tumcheck.cli import main
 from tumcheck.errors import InputError
 from tumcheck.matrices import build_matrix
 from tumcheck.sweep import (
     HUNT_TIMING_KEYS,
+    MAIN_THREAD_MODULES,
     MANIFEST_NAME,
     STORE_NAME,
     _Store,
@@ -30,12 +32,15 @@ from tumcheck.sweep import (
     example_task,
     hunt_sweep,
     load_results,
+    merge_timing,
+    phase_table_sweep,
     run_sweep,
     search_sweep,
     seeded_specs,
     spec_key,
     task_seed,
     to_plain,
+    write_phase_table,
 )
 
 # The task functions defined below travel to the workers by value, since the
@@ -55,7 +60,7 @@ def opaque_result_task(spec: dict) -> dict:
 
 
 def timed_task(spec: dict) -> dict:
-    return {"value": spec["seed"] % 7, "elapsed": time.perf_counter()}
+    return {"value": spec["seed"] % 7, "elapsed": time.perf_counter(), "nested": {"kept": 1, "elapsed": time.time()}}
 
 
 def without_timing(records: dict) -> dict:
@@ -242,10 +247,15 @@ def test_global_generators_are_seeded_per_task(tmp_path, client):
 
 def test_timing_keys_are_kept_apart_from_results(tmp_path, client):
     specs = seeded_specs([{"index": i} for i in range(3)], base_seed=0)
-    run_sweep(timed_task, specs, tmp_path, client=client, progress=False, timing_keys=("elapsed",))
+    keys = ("elapsed", "nested.elapsed", "absent", "value.not_a_dict")
+    run_sweep(timed_task, specs, tmp_path, client=client, progress=False, timing_keys=keys)
     for record in load_results(tmp_path).values():
-        assert record["result"] == {"value": record["spec"]["seed"] % 7}
-        assert set(record["timing"]) == {"elapsed", "seconds", "started", "worker"}
+        assert record["result"] == {"value": record["spec"]["seed"] % 7, "nested": {"kept": 1}}
+        assert set(record["timing"]) == {"wall_seconds", "started", "worker", "fields"}
+        assert set(record["timing"]["fields"]) == {"elapsed", "nested.elapsed"}
+        merged = merge_timing(record)
+        assert merged["nested"] == {"kept": 1, "elapsed": record["timing"]["fields"]["nested.elapsed"]}
+        assert merged["elapsed"] == record["timing"]["fields"]["elapsed"]
 
 
 def test_time_limit_stops_waiting_and_the_rest_resumes(tmp_path, client):
@@ -359,7 +369,7 @@ def test_hunt_sweep_runs_the_fig5_lps_as_a_direct_call_would(tmp_path, client):
     summary = run_sweep(sweep.task, specs, tmp_path, client=client, timing_keys=sweep.timing_keys, progress=False)
     assert (summary.done, summary.failed) == (6, 0)
     for record in load_results(tmp_path).values():
-        assert set(HUNT_TIMING_KEYS) <= set(record["timing"])
+        assert set(HUNT_TIMING_KEYS) == set(record["timing"]["fields"])
         direct = to_plain(hunt_task(record["spec"]))
         assert record["result"] == {k: v for k, v in direct.items() if k not in HUNT_TIMING_KEYS}
     lines = describe_results("hunt", load_results(tmp_path))
@@ -374,3 +384,31 @@ def test_cli_sweep_hunt_builds_the_hunt_grid(tmp_path):
     sweep = _sweep_of(args)
     assert (sweep.name, sweep.timing_keys) == ("hunt", HUNT_TIMING_KEYS)
     assert sweep.specs == hunt_specs("small", seeds=[5, 6])
+
+
+def test_phase_table_sweep_with_cmr_on_workers_writes_a_verified_table(tmp_path, cluster):
+    """phase_cell runs CMR, whose import must happen on a worker's main thread: the sweep preloads it."""
+    from tumcheck.phase import phase_cell
+
+    sweep = phase_table_sweep(["1x1x0"], [2], cmr=True)
+    assert sweep.preload == MAIN_THREAD_MODULES and len(sweep.specs) == 3
+    summary = sweep.run(tmp_path, scheduler=cluster.scheduler_address, progress=False)
+    assert (summary.done, summary.failed) == (3, 0), summary.failures
+    records = load_results(tmp_path)
+    for record in records.values():
+        assert set(record["timing"]["fields"]) >= {"seconds", "build_seconds", "cmr.seconds"}
+        direct = phase_cell(record["spec"])
+        assert merge_timing(record).keys() == direct.keys()
+        assert (
+            record["result"]["verdict"] == direct["verdict"]
+            and record["result"]["cmr"]["verdict"] == direct["cmr"]["verdict"]
+        )
+    verdicts = sorted(
+        (r["spec"]["matrix"], r["spec"]["drop_flat_folds"], r["result"]["verdict"]) for r in records.values()
+    )
+    assert verdicts == [("B", False, "TU"), ("D", False, "NOT TU"), ("D", True, "TU")]
+    table, certificates = write_phase_table(tmp_path)
+    assert certificates == ["certificates/1x1x0-k2-D.json"]
+    assert "| (1, 1, 0) | 2 | 6 x 8 | TU; CMR TU" in table.read_text()
+    assert verify_certificate(tmp_path / certificates[0]).ok
+    assert describe_results("phase-table", records) == ["cells: NOT TU 1, TU 2"]

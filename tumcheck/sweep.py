@@ -20,11 +20,13 @@ fsync-ed) as one line of ``results.jsonl`` in the output folder, keyed by
 
     {"key": ..., "spec": {...}, "status": "done" | "failed",
      "result": {...} | null, "error": null | {"type", "message", "traceback"},
-     "timing": {"seconds", "started", "worker", ...}}
+     "timing": {"wall_seconds", "started", "worker", "fields": {...}}}
 
-Everything that varies from run to run (wall times, the worker that ran the
-task, and the result keys named in ``timing_keys``) lives in ``timing``; all
-other fields depend only on the spec, so two runs of a sweep give the same
+Everything that varies from run to run lives in ``timing``: the task's wall
+time, its start (Unix time), the worker that ran it, and under ``fields`` the
+result fields named in ``timing_keys`` (dotted paths such as
+``"cmr.seconds"``; :func:`merge_timing` puts them back).  All other fields
+depend only on the spec, so two runs of a sweep give the same
 records modulo ``timing`` whatever the number of workers or the order of
 completion.  JSON Lines rather than Parquet because results arrive one at a
 time and must be durable at once: appending a line is atomic enough (a torn
@@ -90,6 +92,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from distributed.diagnostics.plugin import WorkerPlugin
 
 from tumcheck.errors import InputError
 
@@ -108,7 +111,12 @@ __all__ = [
     "search_task",
     "hunt_sweep",
     "HUNT_TIMING_KEYS",
+    "phase_table_sweep",
+    "write_phase_table",
+    "PHASE_TIMING_KEYS",
+    "MAIN_THREAD_MODULES",
     "describe_results",
+    "merge_timing",
     "STORE_NAME",
     "MANIFEST_NAME",
 ]
@@ -275,6 +283,27 @@ def example_task(spec: dict) -> dict:
 
 
 # --------------------------------------------------------- on the worker
+class _Preload(WorkerPlugin):
+    """Import modules on every worker, present and future, in its main thread, before it runs tasks.
+
+    Tasks run in a worker's thread pool, and some extension modules may only
+    be imported in a main thread (cysignals, which passagemath-cmr loads,
+    installs signal handlers on import).  A module that is not installed is
+    skipped: the task then reports its own ImportError.
+    """
+
+    def __init__(self, modules: tuple[str, ...]):
+        self.modules = modules
+        self.name = "tumcheck-preload-" + hashlib.sha256(",".join(modules).encode()).hexdigest()[:12]
+
+    def setup(self, worker) -> None:
+        import importlib
+
+        for module in self.modules:
+            with contextlib.suppress(ImportError):
+                importlib.import_module(module)
+
+
 def _task_name(task_function: Callable) -> str:
     module = getattr(task_function, "__module__", None) or "?"
     name = getattr(task_function, "__qualname__", None) or type(task_function).__name__
@@ -297,23 +326,55 @@ def _run_task(canonical: str, task_function: Callable, timing_keys: tuple[str, .
     spec = json.loads(canonical)
     started = time.time()
     clock = time.perf_counter()
-    timing: dict[str, Any] = {}
+    fields: dict[str, Any] = {}
     try:
         _seed_globals(spec)
-        result = task_function(spec)
-        if isinstance(result, dict):
-            timing.update({k: result[k] for k in timing_keys if k in result})
-            result = {k: v for k, v in result.items() if k not in timing_keys}
-        record = {"status": "done", "result": to_plain(result), "error": None}
+        result = to_plain(task_function(spec))
+        fields = _split_timing(result, timing_keys)
+        record = {"status": "done", "result": result, "error": None}
     except Exception as exc:  # a failing task is data, not a reason to stop the sweep
         record = {"status": "failed", "result": None, "error": _error_dict(exc)}
-    timing.update(seconds=time.perf_counter() - clock, started=started, worker=f"{socket.gethostname()}:{os.getpid()}")
-    try:
-        timing = to_plain(timing, "timing")
-    except TypeError as exc:
-        record = {"status": "failed", "result": None, "error": _error_dict(exc)}
-        timing = {k: timing[k] for k in ("seconds", "started", "worker")}
+    timing = {
+        "wall_seconds": time.perf_counter() - clock,
+        "started": started,
+        "worker": f"{socket.gethostname()}:{os.getpid()}",
+        "fields": fields,
+    }
     return _record_line(_key_of_canonical(canonical), spec, timing=timing, **record)
+
+
+def _split_timing(result: Any, timing_keys: tuple[str, ...]) -> dict[str, Any]:
+    """Remove the timing fields from ``result`` (in place) and return them by path.
+
+    A timing key is a dotted path of dict keys (``"cmr.seconds"`` is
+    ``result["cmr"]["seconds"]``); paths that are absent are skipped.
+    """
+    timing = {}
+    for path in timing_keys:
+        *parents, last = path.split(".")
+        node = result
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict) and last in node:
+            timing[path] = node.pop(last)
+    return timing
+
+
+def merge_timing(record: dict) -> Any:
+    """A record's result with its timing fields put back where the task returned them.
+
+    >>> merge_timing({"result": {"cmr": {"verdict": "TU"}}, "timing": {"fields": {"cmr.seconds": 1.5}}})
+    {'cmr': {'verdict': 'TU', 'seconds': 1.5}}
+    """
+    result = json.loads(json.dumps(record["result"]))
+    for path, value in record.get("timing", {}).get("fields", {}).items():
+        *parents, last = path.split(".")
+        node = result
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, dict):
+            node[last] = value
+    return result
 
 
 def _error_dict(exc: BaseException) -> dict:
@@ -511,6 +572,7 @@ def run_sweep(
     timing_keys: Collection[str] = (),
     time_limit: float | None = None,
     chunksize: int = 1,
+    preload: Collection[str] = (),
     name: str | None = None,
 ) -> SweepSummary:
     """Map ``task_function`` over ``specs`` on dask.distributed, storing each result in ``out_dir`` as it finishes.
@@ -536,8 +598,9 @@ def run_sweep(
     progress : bool
         A tqdm bar over tasks on stderr.
     timing_keys : collection of str
-        Top-level result keys that hold timings; they are stored under
-        ``timing`` with the task's own wall time, apart from the result.
+        Result fields that hold timings, as dotted paths (``"seconds"``,
+        ``"cmr.seconds"``); they are stored under ``timing["fields"]``, apart
+        from the result.
     time_limit : float, optional
         Seconds to wait for results; the tasks left are cancelled and counted
         as ``pending`` (they run on resume).
@@ -546,6 +609,10 @@ def run_sweep(
         tasks of a few milliseconds, where Dask's own overhead per task (about
         a millisecond) would dominate.  A chunk's records are stored when the
         chunk finishes; a worker lost mid-chunk costs the whole chunk.
+    preload : collection of str
+        Modules to import on every worker's main thread before tasks run
+        (for extension modules that must be imported there, see
+        :data:`MAIN_THREAD_MODULES`).
     name : str, optional
         The sweep's name for the progress bar and the message.
 
@@ -558,6 +625,7 @@ def run_sweep(
     task = _task_name(task_function)
     name = name or getattr(task_function, "__name__", "sweep")
     timing_keys = tuple(timing_keys)
+    preload = tuple(preload)
     _check_connection(workers, scheduler, client)
     chunksize = _positive_int(chunksize, "chunksize")
     if time_limit is not None and not time_limit > 0:
@@ -584,6 +652,8 @@ def run_sweep(
         try:
             if todo:
                 with _connect(workers, scheduler, client) as dask_client:
+                    if preload:
+                        dask_client.register_plugin(_Preload(preload))
                     n_workers = len(dask_client.scheduler_info().get("workers", {}))
                     status = _map_and_store(
                         dask_client,
@@ -698,7 +768,7 @@ def _map_and_store(
 
 def _count(record: dict, size: int, counts: dict, failures: list, totals: dict) -> None:
     counts[record["status"]] += 1
-    totals["task_seconds"] += record["timing"].get("seconds", 0.0)
+    totals["task_seconds"] += record["timing"].get("wall_seconds", 0.0)
     totals["received"] += size
     if record["status"] == "failed":
         error = record["error"]
@@ -728,7 +798,7 @@ def _message(name: str, s: SweepSummary) -> str:
 # -------------------------------------------------------- built-in sweeps
 @dataclass(frozen=True)
 class Sweep:
-    """A ready sweep: its name, task function, spec list and the result keys that are timings.
+    """A ready sweep: its name, task function, spec list, the result fields that are timings, and preloads.
 
     >>> sweep = search_sweep((1, 1, 0), 2, matrix="D", max_size=3, tries=5, seeds=2)
     >>> sweep.name, len(sweep.specs), sweep.task is search_task
@@ -739,10 +809,19 @@ class Sweep:
     task: Callable[[dict], Any]
     specs: list[dict]
     timing_keys: tuple[str, ...] = ()
+    preload: tuple[str, ...] = ()
 
     def run(self, out_dir: str | Path, **options) -> SweepSummary:
         """:func:`run_sweep` of this sweep into ``out_dir`` (``options`` as there)."""
-        return run_sweep(self.task, self.specs, out_dir, timing_keys=self.timing_keys, name=self.name, **options)
+        return run_sweep(
+            self.task,
+            self.specs,
+            out_dir,
+            timing_keys=self.timing_keys,
+            preload=self.preload,
+            name=self.name,
+            **options,
+        )
 
 
 def _positive_int(value: Any, name: str) -> int:
@@ -752,6 +831,11 @@ def _positive_int(value: Any, name: str) -> int:
 
 
 def _shape(value: Any, name: str = "shape") -> list[int]:
+    if isinstance(value, str):  # "NXxNYxNZ", as on the command line
+        value = value.lower().split("x")
+        if not all(part.strip().isdigit() for part in value):
+            raise InputError(f"{name}={'x'.join(value)!r} must be NXxNYxNZ, e.g. 2x2x1")
+        value = [int(part) for part in value]
     try:
         shape = [int(n) for n in value]
     except (TypeError, ValueError):
@@ -759,6 +843,83 @@ def _shape(value: Any, name: str = "shape") -> list[int]:
     if len(shape) != 3 or min(shape) < 0 or any(int(n) != n for n in value):
         raise InputError(f"{name}={value!r} must be three non-negative integers")
     return shape
+
+
+#: Modules that must be imported in a worker's main thread: passagemath-cmr (the CMR oracle of
+#: :mod:`tumcheck.cmr`) loads cysignals, which installs signal handlers when imported.
+MAIN_THREAD_MODULES = ("sage.matrix.matrix_cmr_sparse",)
+PHASE_TIMING_KEYS = ("seconds", "build_seconds", "cmr.seconds", "certificate.search.stats.seconds")
+
+
+def phase_table_sweep(
+    shapes: Iterable[Sequence[int]] | None = None,
+    max_edge_sqs: Iterable[int] | None = None,
+    *,
+    time_limit: float | None = 120.0,
+    cmr: bool | str = "auto",
+    cmr_time_limit: float = 30.0,
+) -> Sweep:
+    """The TU phase table of :mod:`tumcheck.phase`: one cell (B, D or D without flat folds of one space) per task.
+
+    The specs are :func:`tumcheck.phase.phase_specs` (by default the paper's
+    shapes and ``max_edge_sq`` 1..5, 60 cells) and the task
+    :func:`tumcheck.phase.phase_cell`, which is deterministic (no seed); its
+    times go to the records' ``timing``.  ``time_limit`` bounds each cell's
+    walk search and ``cmr_time_limit`` its CMR cross-check, so a cell that
+    reaches a limit on a slower or busier machine can come out ``UNDECIDED``
+    (or without CMR's answer) where a faster one decides it.
+    :func:`write_phase_table` turns the store into ``phase-table.md``.
+
+    >>> sweep = phase_table_sweep([(1, 1, 0)], [2])
+    >>> [(s["matrix"], s["drop_flat_folds"]) for s in sweep.specs]
+    [('B', False), ('D', False), ('D', True)]
+    """
+    from tumcheck.phase import PAPER_MAX_EDGE_SQ, PAPER_SHAPES, phase_cell, phase_specs
+
+    shapes = [_shape(s) for s in (PAPER_SHAPES if shapes is None else shapes)]
+    max_edge_sqs = [
+        _positive_int(k, "max_edge_sq") for k in (PAPER_MAX_EDGE_SQ if max_edge_sqs is None else max_edge_sqs)
+    ]
+    if not shapes or not max_edge_sqs:
+        raise InputError("a phase table needs at least one shape and one max_edge_sq")
+    specs = phase_specs(shapes, max_edge_sqs, time_limit=time_limit, cmr=cmr, cmr_time_limit=cmr_time_limit)
+    preload = MAIN_THREAD_MODULES if cmr else ()
+    return Sweep("phase-table", phase_cell, specs, timing_keys=PHASE_TIMING_KEYS, preload=preload)
+
+
+def write_phase_table(out_dir: str | Path) -> tuple[Path, list[str]]:
+    """Write ``phase-table.md`` and the cells' certificates from a phase-table sweep's store.
+
+    Every certificate is re-checked by :func:`tumcheck.certificate.verify_certificate`
+    before it is written; a rejected one raises ``RuntimeError`` (the table
+    would claim NOT TU without a valid certificate).  Returns the table's path
+    and the certificate files written (relative to ``out_dir``).
+    """
+    from tumcheck.certificate import verify_certificate
+    from tumcheck.phase import phase_markdown
+
+    out_dir = Path(out_dir)
+    cells = [merge_timing(r) for r in load_results(out_dir).values() if r["status"] == "done"]
+    written = []
+    (out_dir / "certificates").mkdir(exist_ok=True)
+    for cell in sorted(cells, key=lambda c: (c["shape"], c["max_edge_sq"], c["matrix"], bool(c["drop_flat_folds"]))):
+        if cell.get("certificate") is None:
+            continue
+        kind = "B" if cell["matrix"] == "B" else ("D-no-flat-folds" if cell["drop_flat_folds"] else "D")
+        name = f"certificates/{'x'.join(map(str, cell['shape']))}-k{cell['max_edge_sq']}-{kind}.json"
+        check = verify_certificate(cell["certificate"])
+        if not check.ok:
+            raise RuntimeError(f"certificate of cell {name} rejected: {'; '.join(check.reasons)}")
+        (out_dir / name).write_text(json.dumps(cell["certificate"], indent=1) + "\n")
+        written.append(name)
+    header = (
+        "# TU phase table\n\nB (eq. 1) and D (eq. 8) of `TriangleSpace(shape, max_edge_sq)`; sizes are rows x "
+        "columns. Computed by `tumcheck sweep phase-table`; the certificates of the NOT TU cells, each re-checked "
+        "by the independent verifier, are in `certificates/`.\n\n"
+    )
+    path = out_dir / "phase-table.md"
+    path.write_text(header + phase_markdown(cells))
+    return path, written
 
 
 HUNT_TIMING_KEYS = ("seconds", "build_seconds", "solve_seconds")
@@ -950,6 +1111,11 @@ def describe_results(name: str, records: dict[str, dict]) -> list[str]:
         return lines
     if name == "hunt":
         return _describe_hunt(done)
+    if name == "phase-table":
+        verdicts = {}
+        for record in done.values():
+            verdicts[record["result"]["verdict"]] = verdicts.get(record["result"]["verdict"], 0) + 1
+        return ["cells: " + ", ".join(f"{v} {n}" for v, n in sorted(verdicts.items()))]
     return [f"{len(done)} of {len(records)} stored tasks done"]
 
 
