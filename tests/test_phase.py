@@ -42,7 +42,7 @@ def test_cells_are_plain_data_and_ignore_the_seed():
     json.dumps(a)
     strip = lambda c: {k: v for k, v in c.items() if "seconds" not in k and k != "certificate"}  # noqa: E731
     assert strip(a) == strip(b)
-    assert a["certificate"]["submatrix"]["rows"] == b["certificate"]["submatrix"]["rows"]
+    assert a["certificate"] == b["certificate"]
 
 
 @pytest.mark.parametrize("bad", [{"shape": [1, 1]}, {"matrix": "C"}, {"max_edge_sq": "x"}])

@@ -55,6 +55,8 @@ __all__ = [
 
 PAPER_SHAPES = ((1, 1, 0), (1, 1, 1), (2, 2, 1), (2, 2, 2))
 PAPER_MAX_EDGE_SQ = (1, 2, 3, 4, 5)
+#: The result keys that hold wall times (everything else depends only on the spec).
+TIMING_KEYS = ("seconds", "build_seconds", "cmr.seconds")
 #: With ``cmr="auto"``, CMR also cross-checks NOT TU cells up to this many columns (it is slow beyond).
 CMR_AUTO_COLUMNS = 500
 #: The matrices of one space: (matrix, drop_flat_folds).
@@ -107,8 +109,7 @@ def phase_cell(spec: dict) -> dict:
     method, the violator size, the proof or certificate, CMR's answer and the
     times.
     """
-    from tumcheck.certificate import certificate_dict
-    from tumcheck.theorem1 import b_hole_search, odd_hole_search
+    from tumcheck.theorem1 import b_hole_search, certificate_of, odd_hole_search
 
     try:
         shape = tuple(int(n) for n in spec["shape"])
@@ -158,8 +159,9 @@ def phase_cell(spec: dict) -> dict:
         cmr=None,
     )
     if verdict.verdict == "NOT TU":
-        stats = dict(verdict.stats) | {"found_by": f"tumcheck.theorem1 ({verdict.method} search)"}
-        cell["certificate"] = certificate_dict(dataclasses.replace(verdict, method="holes", stats=stats), labelled)
+        # No wall times inside the certificate: a cell's result depends only on its spec, apart from TIMING_KEYS.
+        untimed = dataclasses.replace(verdict, stats={k: v for k, v in verdict.stats.items() if k != "seconds"})
+        cell["certificate"] = certificate_of(untimed, labelled)
     use_cmr = spec.get("cmr", "auto")
     if use_cmr == "auto":  # CMR on every TU cell (a second proof) and on small NOT TU ones (a cross-check)
         use_cmr = verdict.verdict != "NOT TU" or cols <= CMR_AUTO_COLUMNS

@@ -258,25 +258,20 @@ def certificate_for(example: Any, *, verdict=None) -> dict:
     otherwise.  Raises ``AssertionError`` if the example is TU or the
     independent verifier rejects the certificate.
     """
-    import dataclasses
-
     from tumcheck.certificate import certificate_dict, verify_certificate
-    from tumcheck.theorem1 import SubDictionary, odd_hole_search
+    from tumcheck.theorem1 import SubDictionary, certificate_of, odd_hole_search
 
     if isinstance(example, SubDictionary):
         verdict = verdict or odd_hole_search(example)
-        source = example.full
-        if verdict.method == "walks":
-            stats = dict(verdict.stats) | {"found_by": "tumcheck.theorem1 (walks search)"}
-            verdict = dataclasses.replace(verdict, method="holes", stats=stats)
-    else:
-        from tumcheck.determinants import exhaustive_tu
+        if verdict.verdict != "NOT TU":
+            raise AssertionError(f"the example is not a counterexample: {verdict.message}")
+        return certificate_of(verdict, example.full, subdictionary=example.oriented.tolist())
+    from tumcheck.determinants import exhaustive_tu
 
-        verdict = verdict or exhaustive_tu(example)
-        source = example
+    verdict = verdict or exhaustive_tu(example)
     if verdict.verdict != "NOT TU":
         raise AssertionError(f"the example is not a counterexample: {verdict.message}")
-    cert = certificate_dict(verdict, source)
+    cert = certificate_dict(verdict, example)
     check = verify_certificate(cert)
     if not check.ok:
         raise AssertionError(f"certificate rejected: {check.reasons}")

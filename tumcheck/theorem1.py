@@ -34,8 +34,16 @@ sum ``2 (t - sum L_i)``, so it is unbalanced iff ``k`` is odd, iff an odd
 number of steps join equally oriented triangles: the walk is *twisted* like a
 Moebius band.  Twisted walks need ``t >= 4`` (``proofs/hole-lemma.md``,
 Proposition 3); a walk of 4 is twisted only if it passes from a triangle to its
-own reverse (a *bounce*), which needs a flat fold.  Hence every violator of D
-has size >= 9, and >= 11 with ``drop_flat_folds``.
+own reverse (a *bounce*), whose one-column connector is a flat fold.  Hence
+every violator of D has size >= 9, and >= 11 with ``drop_flat_folds``
+(``proofs/theorem-1.md``, Proposition 5).
+
+The rest of the module rebuilds Fig. 4 / Table 1 (:func:`reconstruct_fig4`,
+:func:`smallest_embedding`; the printed table cannot be taken literally, see
+:func:`printed_table_facts` and ``proofs/theorem-1.md``, Section 9), finds the
+minimal violators and the smallest non-TU sub-dictionaries, draws them, and
+writes the reproduction (:func:`reproduce_theorem1`, ``tumcheck reproduce
+theorem1 --out DIR``).
 
 Searching by walks (method ``"walks"``)
 ---------------------------------------
@@ -49,9 +57,10 @@ its size, so
 * no odd closed walk (a strongly connected component of the parity double
   cover containing both copies of a state) proves TU;
 * the cheapest odd closed walk is a lower bound on the size of any violator;
-* an exact depth-first search over walks, pruned by that bound and with
-  vertex-disjoint connectors, finds the holes themselves; every hole it returns
-  has its determinant recomputed exactly.
+* an exact depth-first search over walks, deepening the size bound from the
+  proven lower bound, pruned by exact distances in the double cover and
+  realized with vertex-disjoint connectors, finds a smallest hole; every hole
+  it returns has its determinant recomputed exactly.
 
 :func:`b_hole_search` does the same for B, whose holes are twisted cycles of
 distinct triangles (Moebius strips; the shortest are the 5-vertex ones).
@@ -108,6 +117,7 @@ __all__ = [
     "subdictionary_lower_bound",
     "smallest_subdictionary",
     "fan_configuration_verdict",
+    "certificate_of",
     "certify",
     "configuration_verdict",
     "reproduce_theorem1",
@@ -246,12 +256,10 @@ class WalkGraph:
         edge = space.triangle_edges[flags // 6, flags % 3]
         order = np.argsort(edge, kind="stable")
         bounds = np.flatnonzero(np.diff(edge[order])) + 1
-        local = np.empty(flags.size, dtype=np.int64)
         pair_f, pair_g, pair_d = [], [], []
         for block in np.split(order, bounds):
             block_flags = flags[block]
             n = block_flags.size
-            local[block] = np.arange(n)
             adjacency = np.zeros((n, n), dtype=bool)
             pos = {int(f): i for i, f in enumerate(block_flags)}
             for i, f in enumerate(block_flags.tolist()):
@@ -279,7 +287,8 @@ class WalkGraph:
         targets: dict[int, list[tuple[int, int]]] = {int(f): [] for f in flags}
         for f, g, d in zip(pf.tolist(), pg.tolist(), pd.tolist(), strict=True):
             targets[f].append((g, d))
-        # Lifted graph: state (T, a) -> out-flag (T, b), b != a -> target flag g; cost 1 + d.
+        # Lifted graph: state (T, a) -> out-flag (T, b), b != a -> target flag g; cost 1 + d.  A state and a
+        # target fix b (the side of T on the target's edge), so no arc is repeated (csr would add repeats).
         index = np.searchsorted(flags, pg)
         src_rows, dst_rows, costs = [], [], []
         for shift in (1, 2):
@@ -376,17 +385,24 @@ class DHole:
         )
 
 
-def _quadrangle_columns(space: TriangleSpace, drop_flat_folds: bool) -> dict[tuple[int, int], int]:
-    key = ("theorem1.quadrangle_columns", bool(drop_flat_folds))
-    if key not in space._cache:
-        quads = space.quadrangles(drop_flat_folds=drop_flat_folds)
-        n = space.n_oriented
-        columns = {}
-        for q, (p, m) in enumerate(zip(quads.plus_flag.tolist(), quads.minus_flag.tolist(), strict=True)):
-            columns[(p, m)] = n + q
-            columns[(m, p)] = n + q
-        space._cache[key] = columns
-    return space._cache[key]
+def _quadrangle_columns(space: TriangleSpace, drop_flat_folds: bool, pairs: list[tuple[int, int]]) -> list[int]:
+    """Columns of the space's D of the quadrangles joining the given pairs of flags (either order)."""
+    quads = space.quadrangles(drop_flat_folds=drop_flat_folds)
+    n_flags = 3 * space.n_oriented
+    keys = quads.plus_flag * n_flags + quads.minus_flag
+    order = np.argsort(keys)
+    a = np.array([p for p, _ in pairs], dtype=np.int64)
+    b = np.array([q for _, q in pairs], dtype=np.int64)
+    columns = []
+    for first, second in ((a, b), (b, a)):
+        want = first * n_flags + second
+        pos = np.minimum(np.searchsorted(keys, want, sorter=order), max(len(keys) - 1, 0))
+        hit = keys[order[pos]] == want if len(keys) else np.zeros(len(pairs), dtype=bool)
+        columns.append(np.where(hit, order[pos], -1))
+    found = np.maximum(columns[0], columns[1])
+    if np.any(found < 0):
+        raise ValueError("a connector step is not a quadrangle of the space")
+    return (space.n_oriented + found).tolist()
 
 
 def _simple_paths(graph: WalkGraph, source: int, target: int, length: int, blocked: set[int]) -> Iterable[list[int]]:
@@ -445,13 +461,12 @@ def _realize(graph: WalkGraph, walk: list[tuple[int, int, int]], budget: int) ->
 
 def _hole_from_walk(graph: WalkGraph, walk, connectors) -> DHole:
     space, drop = graph.sub.space, graph.sub.drop_flat_folds
-    columns = _quadrangle_columns(space, drop)
     rows, cols = [], []
     for (t, in_side, _), path in zip(walk, connectors, strict=True):
         rows.append(3 * t + in_side)
         cols.append(t)
         rows.extend(path[:-1])
-        cols.extend(columns[(u, v)] for u, v in zip(path, path[1:], strict=False))
+        cols.extend(_quadrangle_columns(space, drop, list(zip(path, path[1:], strict=False))))
     return DHole(space, drop, [tuple(w) for w in walk], connectors, rows, cols)
 
 
@@ -1256,15 +1271,17 @@ def draw_triangles(
         centre = xyz.mean(axis=0)
         tip = centre + 0.12 * scale * unit
         ax.quiver(*centre, *(0.1 * scale * unit), color=colour, linewidth=1.2, arrow_length_ratio=0.35)
-        ax.text(*tip, label, color=colour if colour != "#7f7f7f" else "#222222", fontsize=10, fontweight="bold")
+        ax.text(*tip, label, color=colour if colour != "#7f7f7f" else "#222222", fontsize=10, fontweight="bold",
+                bbox={"facecolor": "white", "alpha": 0.7, "edgecolor": "none", "pad": 1})  # fmt: skip
     for edge, name in edge_labels.items():
         u, v = space.edges[edge]
         seg = pts[[u, v]]
         colour = _EDGE_COLOURS.get(name, "#444444")
         ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], color=colour, linewidth=3.2 if name in _EDGE_COLOURS else 1.8,
                 linestyle="-" if name in _EDGE_COLOURS else "--")  # fmt: skip
-        mid = seg.mean(axis=0) + np.array([0.03, 0.03, 0.04]) * scale
-        ax.text(*mid, name, color=colour, fontsize=11, fontweight="bold")
+        mid = 0.62 * seg[0] + 0.38 * seg[1] + np.array([0.03, 0.03, 0.04]) * scale  # off-centre: fewer clashes
+        ax.text(*mid, name, color=colour, fontsize=11, fontweight="bold",
+                bbox={"facecolor": "white", "alpha": 0.6, "edgecolor": "none", "pad": 1})  # fmt: skip
     nx, ny, nz = space.shape
     ax.set_xlim(-0.1, nx + 0.1)
     ax.set_ylim(-0.1, ny + 0.1)
@@ -1522,22 +1539,35 @@ def fan_configuration_verdict(config: Fig4Configuration, *, time_limit: float | 
 
 
 # ------------------------------------------------------------ reproduction
-def certify(verdict: TUVerdict, source: LabelledMatrix, path, **notes) -> dict:
-    """Write ``verdict``'s certificate for ``source`` to ``path`` and re-check it with the independent verifier.
+def certificate_of(verdict: TUVerdict, source, **notes) -> dict:
+    """The certificate (a dict) of a NOT TU verdict on ``source``, re-checked by the independent verifier.
 
     The certificate format (``tumcheck.certificate``) names the kind of
-    certificate; a walk-search result is an unbalanced hole, so it is written
+    certificate; a walk-search result is an unbalanced hole, so it is stored
     as a ``"holes"`` certificate, with ``found_by`` naming the search that
     found it and ``notes`` (plain data) added to its search statistics.
     Raises ``AssertionError`` if the verifier rejects it.
     """
     import dataclasses
 
-    from tumcheck.certificate import verify_certificate, write_certificate
+    from tumcheck.certificate import certificate_dict, verify_certificate
 
     stats = dict(verdict.stats) | {"found_by": f"tumcheck.theorem1 ({verdict.method} search)"} | notes
     method = "holes" if verdict.method == "walks" else verdict.method
-    write_certificate(dataclasses.replace(verdict, method=method, stats=stats), source, path)
+    cert = certificate_dict(dataclasses.replace(verdict, method=method, stats=stats), source)
+    check = verify_certificate(cert)
+    if not check.ok:
+        raise AssertionError(f"certificate rejected: {check.reasons}")
+    return cert
+
+
+def certify(verdict: TUVerdict, source: LabelledMatrix, path, **notes) -> dict:
+    """Write :func:`certificate_of` as JSON to ``path``, re-check the file, and return what was checked."""
+    import json
+
+    from tumcheck.certificate import verify_certificate
+
+    Path(path).write_text(json.dumps(certificate_of(verdict, source, **notes), indent=1) + "\n")
     check = verify_certificate(path)
     if not check.ok:
         raise AssertionError(f"certificate {path} rejected: {check.reasons}")
@@ -1780,9 +1810,14 @@ def reproduce_theorem1(
     for drop, shape, stem in ((False, (1, 1, 0), "subdictionary"), (True, (1, 1, 1), "subdictionary-no-flat-folds")):
         space = TriangleSpace(shape, 2)
         result = smallest_subdictionary(space, drop_flat_folds=drop)
-        labels = {t: f"T{i + 1}" for i, t in enumerate(result["oriented"])}
+        labels = {t: f"S{i + 1}" for i, t in enumerate(result["oriented"])}
+        columns = set(result["hole"].triangles)
         picture = draw_triangles(
-            space, labels, out / f"{stem}.png", title=f"{space}: {result['size']} oriented triangles, D not TU"
+            space,
+            labels,
+            out / f"{stem}.png",
+            title=f"{space}: {result['size']} oriented triangles, D not TU (triangle columns opaque)",
+            highlight=columns,
         )
         verdict = result["verdict"]
         cert_path = certify(
@@ -1797,10 +1832,12 @@ def reproduce_theorem1(
             "",
             f"![sub-dictionary]({stem}.png)",
             "",
-            "| label | oriented triangle |",
-            "|---|---|",
+            "| label | oriented triangle | in the odd hole |",
+            "|---|---|---|",
             *[
-                f"| {labels[t]} | {' -> '.join(space.describe_point(v) for v in space.oriented_vertices(t))} |"
+                f"| {labels[t]} | {' -> '.join(space.describe_point(v) for v in space.oriented_vertices(t))} | "
+                + ("triangle column" if t in columns else "quadrangles only")
+                + " |"
                 for t in result["oriented"]
             ],
             "",
