@@ -41,8 +41,9 @@ around a hole, the triangle columns form a closed chain of triangles, each
 sharing an edge with the next, and ``k`` is odd exactly when that chain is
 twisted like a Moebius band; Proposition 3 of ``proofs/hole-lemma.md`` shows
 that this needs at least 4 triangle columns and 5 quadrangle columns, so no
-unbalanced hole of D has fewer than 9 columns.  The search stops as soon as it
-has a 9 x 9 one.
+unbalanced hole of D has fewer than 9 columns.  Given D as a
+:class:`~tumcheck.matrices.LabelledMatrix`, the search skips all shorter
+cycles and stops as soon as it has a 9 x 9 hole.
 
 Algorithm
 ---------
@@ -50,20 +51,21 @@ Algorithm
 2. Leaves of ``G(M)`` are pruned away (holes live in the 2-core); an empty
    core means ``G(M)`` is a forest, hence ``M`` is TU.
 3. From each root (core nodes in a seeded random order) a breadth-first
-   search runs level by level on ``scipy.sparse`` / ``numpy`` arrays.  Each
-   non-tree edge closes a *fundamental cycle* (tree path, edge, tree path);
-   its length comes from the depth of the lowest common ancestor and its
-   entry sum from prefix sums along the tree, for all edges of a level at
-   once.
-4. The shortest unbalanced fundamental cycles are turned into holes by the
-   chord lemma: a chordless unbalanced cycle is a hole; otherwise each chord
-   gives two shorter cycles, and the search recurses into the unbalanced ones
-   and into the balanced ones that still have chords (each chord of those
-   yields an unbalanced cycle).
+   search runs level by level on ``scipy.sparse`` / ``numpy`` arrays; a new
+   node's parent is a random one of its neighbours on the previous level.
+   Each non-tree edge closes a *fundamental cycle* (tree path, edge, tree
+   path); its length comes from the depth of the lowest common ancestor and
+   its entry sum from prefix sums along the tree, and its chords are counted,
+   for all edges of a level at once.
+4. A chordless unbalanced fundamental cycle is a hole.  Cycles with chords
+   are split by the chord lemma: each chord gives two shorter cycles, and the
+   search recurses into them, shortest first (unbalanced halves may be holes;
+   a chord of a balanced half splits off an unbalanced cycle).
 5. Later roots only look for strictly shorter holes (their BFS stops at half
    that length); the search ends at the known lower bound (2 columns, or 9
    for D), after ``patience`` roots without improvement, at ``time_limit``, or
-   when every root was tried.
+   when every root was tried (``passes`` times).  Without a hole, a time limit
+   or a size bound, that is one full BFS per node of the 2-core.
 6. The smallest hole found is returned as a :class:`~tumcheck.verdict.Submatrix`
    with rows and columns in cycle order, whose determinant was computed
    exactly by fraction-free Bareiss elimination (and must be ``+-2``).
