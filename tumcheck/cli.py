@@ -357,6 +357,78 @@ def _run_verify(args) -> int:
     return 1
 
 
+# ------------------------------------------------------- reproduce theorem1
+def _add_reproduce_theorem1(targets) -> None:
+    p = targets.add_parser("theorem1", help="Theorem 1: the Fig. 4 / Table 1 counterexample, minimal violators")
+    p.add_argument("--out", required=True, help="output folder (theorem1.md, pictures, certificates/)")
+    p.add_argument("--confirm", action="store_true", help="also confirm minimality by exhaustive search (minutes)")
+    p.add_argument("--time-limit", type=float, help="seconds per search")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=_run_reproduce_theorem1)
+
+
+def _run_reproduce_theorem1(args) -> int:
+    from tumcheck.theorem1 import reproduce_theorem1
+
+    summary = reproduce_theorem1(
+        args.out, confirm=args.confirm, time_limit=args.time_limit, progress=not args.no_progress
+    )
+    for c in summary["configurations"]:
+        print(
+            f"Fig. 4 rebuilt (drop_flat_folds={c['drop_flat_folds']}): shape {tuple(c['shape'])}, "
+            f"max_edge_sq {c['max_edge_sq']}: {c['size']} x {c['size']} Eulerian submatrix, "
+            f"entry sum {c['entry_sum']}, det {c['determinant']} -> NOT TU ({c['certificate']})"
+        )
+    for m in summary["minimal"]:
+        flat = "" if m["drop_flat_folds"] is None else f", drop_flat_folds={m['drop_flat_folds']}"
+        print(f"smallest violator of {m['matrix']} {tuple(m['shape'])}, k={m['max_edge_sq']}{flat}: {m['size']}")
+    print(f"wrote {summary['markdown']}")
+    return 0
+
+
+_REPRODUCE_TARGETS.append(_add_reproduce_theorem1)
+
+
+# ---------------------------------------------------- reproduce phase-table
+def _add_reproduce_phase_table(targets) -> None:
+    p = targets.add_parser("phase-table", help="TU phase table of B and D over small triangle spaces")
+    p.add_argument("--out", required=True, help="output folder (phase-table.md, phase-table.json, certificates/)")
+    p.add_argument("--shapes", nargs="+", metavar="NXxNYxNZ", help="default: 1x1x0 1x1x1 2x2x1 2x2x2")
+    p.add_argument("--max-edge-sq", type=int, nargs="+", metavar="K", help="default: 1 2 3 4 5")
+    p.add_argument("--time-limit", type=float, default=120.0, help="seconds per walk search (default 120)")
+    p.add_argument("--cmr", choices=["auto", "always", "never"], default="auto", help="CMR cross-checks")
+    p.add_argument("--cmr-time-limit", type=float, default=30.0, help="seconds per CMR run (default 30)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=_run_reproduce_phase_table)
+
+
+def _run_reproduce_phase_table(args) -> int:
+    from pathlib import Path
+
+    from tumcheck.phase import reproduce_phase_table
+
+    cells = reproduce_phase_table(
+        args.out,
+        shapes=args.shapes,
+        max_edge_sqs=args.max_edge_sq,
+        time_limit=args.time_limit,
+        cmr={"auto": "auto", "always": True, "never": False}[args.cmr],
+        cmr_time_limit=args.cmr_time_limit,
+        progress=not args.no_progress,
+    )
+    counts = {v: sum(c["verdict"] == v for c in cells) for v in ("TU", "NOT TU", "UNDECIDED")}
+    checked = [c for c in cells if c["cmr"] and c["cmr"]["verdict"] in ("TU", "NOT TU")]
+    disagree = [c for c in checked if c["cmr"]["verdict"] != c["verdict"]]
+    print(f"{len(cells)} cells: {counts['TU']} TU, {counts['NOT TU']} NOT TU, {counts['UNDECIDED']} UNDECIDED")
+    if disagree:
+        print(f"CMR disagrees on {len(disagree)} cells")
+    print(f"wrote {Path(args.out) / 'phase-table.md'}")
+    return 1 if disagree else 0
+
+
+_REPRODUCE_TARGETS.append(_add_reproduce_phase_table)
+
+
 # ------------------------------------------------------------------- main
 _COMMANDS = [_add_build, _add_reproduce, _add_sweep, _add_tu, _add_verify]
 
