@@ -161,6 +161,8 @@ def boundaries(draw, space: TriangleSpace, conormals: Sequence[str] = ("inward",
     >>> b.name, int(rhs_d(b).sum())
     ('rect:1x1+0+0@0', 4)
     """
+    from hypothesis import assume
+
     from tumcheck.boundary import rectangle
     from tumcheck.errors import InputError
 
@@ -179,8 +181,8 @@ def boundaries(draw, space: TriangleSpace, conormals: Sequence[str] = ("inward",
     try:
         return rectangle(space, width, height, origin=(x0, y0, z), conormal=conormal)
     except InputError:
-        # The dictionary may lack the triangle the rule asks for (e.g. max_edge_sq too small): reject the draw.
-        st.assume(False)
+        # The dictionary may lack the triangle the rule asks for: reject the draw.
+        assume(False)
 
 
 def ternary_matrices(
