@@ -159,3 +159,80 @@ def write_report(out_dir: str | Path, title: str, sections: Sequence[Section], f
     path = root / filename
     path.write_text("\n".join(parts), encoding="utf-8")
     return path
+
+
+def _markdown_section(title: str, md_path: Path, root: Path, anchor: str) -> Section:
+    base = os.path.relpath(md_path.parent, root)
+    text = md_path.read_text(encoding="utf-8")
+    # The page has its own <h1>; demote the reproduction's headings one level.
+    text = "\n".join("#" + line if line.startswith("#") else line for line in text.splitlines())
+    return Section(title, html=markdown_html(text, base="" if base == "." else base), anchor=anchor)
+
+
+def reproduce_all(out_dir: str | Path, *, full: bool = False, progress: bool = True) -> dict:
+    """Run the Theorem 1 reproduction, the phase table and the Fig. 5 series into ``out_dir``.
+
+    Writes ``out_dir/index.html`` (with links to every certificate, each
+    re-checked by the independent verifier before it is linked) and returns a
+    summary.  The default mode is sized for a 2-core machine (a few minutes);
+    ``full`` also confirms the minimal violators by exhaustive search and runs
+    the larger Fig. 5 hunt.
+    """
+    import time
+
+    from tqdm import tqdm
+
+    from tumcheck.certificate import verify_certificate
+    from tumcheck.fig5 import reproduce_fig5, verify_fractional_certificate
+    from tumcheck.phase import reproduce_phase_table
+    from tumcheck.theorem1 import reproduce_theorem1
+
+    root = Path(out_dir)
+    root.mkdir(parents=True, exist_ok=True)
+    steps = [
+        ("theorem1", "Theorem 1: D is not TU", lambda d: reproduce_theorem1(d, confirm=full)),
+        ("phase-table", "TU phase table", lambda d: reproduce_phase_table(d)),
+        (
+            "fig5",
+            "Fig. 5: LP relaxations",
+            lambda d: reproduce_fig5(d, hunt="default" if full else "small", certify=1, progress=False),
+        ),
+    ]
+    summary: dict = {"out": str(root), "seconds": {}}
+    sections = []
+    bar = tqdm(steps, desc="reproduce all", unit="part", disable=not progress)
+    for name, _title, run in bar:
+        bar.set_postfix_str(name)
+        start = time.perf_counter()
+        summary[name] = run(root / name)
+        summary["seconds"][name] = round(time.perf_counter() - start, 2)
+    md_files = {"theorem1": "theorem1.md", "phase-table": "phase-table.md", "fig5": "fig5.md"}
+    for name, title, _ in steps:
+        sections.append(_markdown_section(title, root / name / md_files[name], root, anchor=name))
+    checked = []
+    for path in sorted(p for p in root.rglob("*.json") if "certificates" in p.parts):
+        check = verify_certificate(path)
+        verdict = "OK" if check.ok else "REJECTED " + "; ".join(check.reasons)
+        checked.append((path, f"{path.relative_to(root)}: {verdict}"))
+    for path in sorted((root / "fig5").rglob("fractional-*.json")):
+        check = verify_fractional_certificate(path)
+        verdict = "OK" if check.ok else "REJECTED " + "; ".join(check.reasons)
+        checked.append((path, f"{path.relative_to(root)} (fractional LP optimum): {verdict}"))
+    sections.append(
+        Section(
+            "Certificates",
+            paragraphs=[
+                f"{len(checked)} certificates, each re-checked just now: non-TU certificates by "
+                "tumcheck.certificate.verify_certificate (matrix rebuilt from its provenance, determinant and sums "
+                "recomputed with sympy; re-check with `tumcheck verify FILE.json`), fractional LP optima by "
+                "tumcheck.fig5.verify_fractional_certificate (exact rational vertex and dual)."
+            ],
+            links=checked,
+            anchor="certificates",
+        )
+    )
+    timing = Table(["part", "seconds"], [[n, s] for n, s in summary["seconds"].items()])
+    sections.append(Section("Run", tables=[timing], anchor="run"))
+    summary["certificates_ok"] = all(text.split(": ", 1)[1] == "OK" for _, text in checked)
+    summary["index"] = str(write_report(root, "tumcheck: reproduction of Schoenemann, Masnou, Cremers", sections))
+    return summary
