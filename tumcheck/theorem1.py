@@ -1408,7 +1408,7 @@ MINIMAL_CASES = (
 
 def minimal_violator(
     matrix: str, shape: Sequence[int], max_edge_sq: int, drop_flat_folds: bool = False, *, confirm: bool = False,
-    time_limit: float | None = None,
+    time_limit: float | None = None, confirm_time_limit: float | None = None,
 ) -> dict:  # fmt: skip
     """The smallest violating square submatrix of B or D of a space, with how its minimality is proved.
 
@@ -1417,8 +1417,9 @@ def minimal_violator(
     first hole is a smallest violator.  With ``confirm`` the independent
     exhaustive search of :func:`tumcheck.determinants.exhaustive_tu` (every
     connected Eulerian square submatrix) is run up to one size below, and must
-    find nothing.  Returns plain data with the verdict (its certificate) under
-    ``"verdict"``.
+    find nothing; ``confirm_time_limit`` bounds it (``row["exhaustive"]``
+    then says up to which order it got).  Returns plain data with the verdict
+    (its certificate) under ``"verdict"``.
     """
     space = TriangleSpace(tuple(shape), max_edge_sq)
     started = time.perf_counter()
@@ -1453,7 +1454,7 @@ def minimal_violator(
 
         labelled = build_matrix(tuple(shape), max_edge_sq, matrix, drop_flat_folds=drop_flat_folds)
         started = time.perf_counter()
-        check = exhaustive_tu(labelled, max_size=verdict.certificate.size - 1, time_limit=time_limit)
+        check = exhaustive_tu(labelled, max_size=verdict.certificate.size - 1, time_limit=confirm_time_limit)
         row["exhaustive"] = {
             "verdict": check.verdict,
             "max_size": check.max_size,
@@ -1685,7 +1686,12 @@ T14..T17 on e3, T18.. for the rest.
 
 
 def reproduce_theorem1(
-    out_dir, *, confirm: bool = False, time_limit: float | None = None, progress: bool = False
+    out_dir,
+    *,
+    confirm: bool = False,
+    time_limit: float | None = None,
+    confirm_time_limit: float | None = 900.0,
+    progress: bool = False,
 ) -> dict:
     """Write the Theorem 1 reproduction to ``out_dir`` and return a summary (plain data plus paths).
 
@@ -1695,7 +1701,10 @@ def reproduce_theorem1(
     ``certificates/*.json`` (every NOT TU claim, each re-checked by
     :func:`tumcheck.certificate.verify_certificate` as it is written).  With
     ``confirm`` the minimal violators are also confirmed by the exhaustive
-    search below their size (about a minute per case).
+    search below their size, each within ``confirm_time_limit`` seconds (here:
+    under a minute for the cube with ``max_edge_sq=2``, about ten minutes for
+    D with ``max_edge_sq=3``; a search cut off by the limit is reported with the
+    order it completed).
     """
     from tqdm import tqdm
 
@@ -1772,14 +1781,16 @@ def reproduce_theorem1(
         "",
         "Smallest violating square submatrix (every smaller one has determinant 0 or +-1). Holes are the only "
         "minimal violators (proofs/theorem-1.md, Lemma 2), and the walk search is complete size by size"
-        + ("; the exhaustive search of `tumcheck.determinants` confirms nothing smaller exists." if confirm else ".")
+        + ("; the exhaustive search of `tumcheck.determinants` is run below each size as well." if confirm else ".")
         + "",
         "",
         "| matrix | space | drop_flat_folds | size | det | general bound | proof | seconds | certificate |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for name, kind, shape, k, drop in MINIMAL_CASES:
-        row = minimal_violator(kind, shape, k, drop, confirm=confirm, time_limit=time_limit)
+        row = minimal_violator(
+            kind, shape, k, drop, confirm=confirm, time_limit=time_limit, confirm_time_limit=confirm_time_limit
+        )
         verdict = row.pop("verdict")
         cert_path = None
         if verdict.verdict == "NOT TU":
@@ -1789,7 +1800,10 @@ def reproduce_theorem1(
         proof = row["proof"]
         if "exhaustive" in row:
             ex = row["exhaustive"]
-            proof += f"; exhaustive search: no violator up to {ex['max_size']} ({ex['seconds']:.1f} s)"
+            if ex["confirms"]:
+                proof += f"; exhaustive search: no violator below {row['size']} ({ex['seconds']:.0f} s)"
+            else:
+                proof += f"; exhaustive search stopped at its time limit: none up to {ex['max_size']}"
         md.append(
             f"| {kind} | {tuple(shape)}, k={k} | {'' if kind == 'B' else drop} | {row['size']} | {row['determinant']} "
             f"| {row['general_bound']} | {proof} | {row['seconds']:.2f} | "
