@@ -262,3 +262,17 @@ def test_planar_d_without_flat_folds_depends_on_the_space(k, verdict):
     assert result.verdict == verdict
     if verdict == "NOT TU":
         assert result.certificate.size == 11
+
+
+@pytest.mark.parametrize("matrix, k, drop", [("D", 2, False), ("D", 2, True), ("B", 2, False), ("B", 3, False)])
+def test_no_hole_search_beats_the_proven_minimum(matrix, k, drop):
+    """The generic hole search of tumcheck.holes never finds a violator smaller than the walk search's minimum."""
+    from tumcheck.holes import find_unbalanced_hole
+
+    labelled = constraint_matrix_d(CUBE if k == 2 else TriangleSpace((1, 1, 1), k), drop)
+    if matrix == "B":
+        labelled = constraint_matrix_b(TriangleSpace((1, 1, 1), k))
+    theirs = find_unbalanced_hole(labelled, time_limit=60)
+    ours = minimal_violator(matrix, (1, 1, 1), k, drop)
+    assert theirs.verdict == "NOT TU"
+    assert theirs.certificate.size >= ours["size"]
