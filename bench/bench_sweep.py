@@ -90,8 +90,15 @@ def without_timing(records: dict) -> dict:
     return {key: {f: v for f, v in record.items() if f != "timing"} for key, record in records.items()}
 
 
-def task_times(records: dict) -> list[float]:
-    return [r["timing"]["wall_seconds"] for r in records.values()]
+def task_times(records: dict, kind: str = "wall_seconds") -> list[float]:
+    return [r["timing"][kind] for r in records.values()]
+
+
+def run_figures(records: dict, wall: float, workers: int) -> str:
+    """How busy the workers were and how much CPU the sweep got: the two things a loaded machine takes away."""
+    busy = sum(task_times(records)) / (workers * wall)
+    cores = sum(task_times(records, "cpu_seconds")) / wall
+    return f"workers busy {busy:.0%} of the time, CPU obtained {cores:.2f} cores"
 
 
 def dask_call_bytes(sweep) -> float:
@@ -110,39 +117,34 @@ def describe_times(times: list[float]) -> str:
     )
 
 
-def estimate(
-    level: str, n: int, times: list[float], overhead: dict[int, float], start: float, workers: int
-) -> list[str]:
+def estimate(level: str, n: int, cpu: list[float], overhead: float, start: float, workers: int) -> list[str]:
     """The worked estimate of one hunt level on ``workers`` single-threaded workers.
 
-    Model: makespan ~ worker start + max(N t / W, N o / c, t_max), with N tasks
-    of mean time t and longest t_max, W workers, o the dispatch cost per Dask
-    task (the scheduler hands tasks out one at a time, the client stores them
-    one at a time) and c specs per Dask task (``chunksize``).
+    Model: makespan T ~ start + max(N t / W, N o / c, t_max) for N tasks of
+    mean CPU time t and longest t_max, on W workers, with o the cost per Dask
+    task of handing it out and storing its record (the scheduler and the
+    client do these one after the other) and c specs per Dask task.
     """
-    mean, longest = statistics.fmean(times), max(times)
+    mean, longest = statistics.fmean(cpu), max(cpu)
     work = n * mean
     lines = [
-        f"hunt {level}: N = {n} LPs, mean t = {mean * 1e3:.0f} ms, longest t_max = {longest:.2f} s "
-        f"(measured on one core here); work N t = {work:.0f} core-s",
-        f"  this machine (2 workers): about {work / 2:.0f} s",
+        f"hunt {level}: N = {n} LPs of mean CPU time t = {mean * 1e3:.0f} ms (longest t_max = {longest:.2f} s), "
+        f"work N t = {work:.0f} core-s; on this machine's 2 cores at least {work / 2:.0f} s"
     ]
-    for label, o in (("measured here", overhead[1]), ("Dask's documented ~1 ms", 1e-3)):
+    for label, o in (("as measured here, scheduler and client sharing 2 busy cores", overhead), ("Dask's ~1 ms", 1e-3)):
         chunk = max(1, math.ceil(workers * o / mean))
-        dispatch = n * o
-        makespan = start + max(work / workers, dispatch, longest)
+        makespan = start + max(work / workers, n * o / chunk, longest)
         lines.append(
-            f"  {workers} workers, o = {o * 1e3:.1f} ms/task ({label}): compute N t / W = {work / workers:.2f} s, "
-            f"dispatch N o = {dispatch:.1f} s, t_max = {longest:.2f} s -> makespan ~ {makespan:.1f} s "
-            f"(worker start {start:.1f} s included); W o / t = {workers * o / mean:.1f}, so chunksize >= {chunk} "
-            f"keeps dispatch below compute once N is large"
+            f"  o = {o * 1e3:.1f} ms per Dask task ({label}): {workers} workers take W / t = {workers / mean:.0f} "
+            f"tasks/s while one scheduler hands out 1 / o = {1 / o:.0f}, so chunksize c >= W o / t = {chunk}; then "
+            f"T ~ {start:.0f} s start + max(N t / W = {work / workers:.2f} s, N o / c = {n * o / chunk:.2f} s, "
+            f"t_max = {longest:.2f} s) = {makespan:.1f} s, a speed-up of {work / makespan:.0f}x over one core"
         )
-    busy = 3600 * workers / mean
+    fill = math.ceil(workers * longest / mean)
     lines.append(
-        f"  to keep {workers} workers busy for an hour: N ~ {busy:.2e} LPs of this mix "
-        f"({busy / n:.0f} times this grid, e.g. --seeds {math.ceil(4 * busy / n)}), dispatch then "
-        f"{busy * 1e-3 / max(1, math.ceil(workers * 1e-3 / mean)):.0f} s at 1 ms per Dask task with chunksize "
-        f"{max(1, math.ceil(workers * 1e-3 / mean))}"
+        f"  the grid is too small for {workers} workers: its makespan is the longest LP; they pay off from about "
+        f"N = W t_max / t = {fill} LPs (about {fill / n:.0f}x this grid, e.g. {math.ceil(4 * fill / n)} seeds "
+        f"instead of 4), where compute time catches up with t_max"
     )
     return lines
 
@@ -186,12 +188,16 @@ def main() -> None:
     best1, best2 = min(walls[1]), min(walls[2])
     same = without_timing(stores[1]) == without_timing(stores[2])
     print(f"phase table speed-up, 2 workers vs 1: {best1 / best2:.2f}x ({best1:.2f} s / {best2:.2f} s); target >= 1.7")
+    for workers in (1, 2):
+        print(f"  {workers} worker(s): {run_figures(stores[workers], walls[workers][-1], workers)}")
     print(f"  stores of the 1- and 2-worker runs identical modulo timing: {same}")
-    times = task_times(stores[1])
-    print(f"  per-task time (1-worker run): {describe_times(times)}; sum {sum(times):.2f} s")
+    times, cpu = task_times(stores[1]), task_times(stores[1], "cpu_seconds")
+    print(f"  per-task wall time (1-worker run): {describe_times(times)}; sum {sum(times):.2f} s")
+    print(f"  per-task CPU time (1-worker run): {describe_times(cpu)}; sum {sum(cpu):.2f} s")
     print(
-        f"  ideal 2-worker time max(sum / 2, longest) = {max(sum(times) / 2, max(times)):.2f} s, "
-        f"so the best possible speed-up of this task mix is {sum(times) / max(sum(times) / 2, max(times)):.2f}x"
+        f"  on 2 idle cores the 2-worker time would be about max(sum / 2, longest) = "
+        f"{max(sum(cpu) / 2, max(cpu)):.2f} s of CPU: the best speed-up of this task mix is "
+        f"{sum(cpu) / max(sum(cpu) / 2, max(cpu)):.2f}x"
     )
     one = summaries[1]
     print(
@@ -222,12 +228,12 @@ def main() -> None:
             wall, summary = timed_sweep(sample, client, work / f"hunt-{level}")
             records = load_results(work / f"hunt-{level}")
             solved = [r for r in records.values() if r["status"] == "done" and r["result"]["status"] == "optimal"]
-            hunt[level] = {"n": len(full.specs), "times": [r["timing"]["wall_seconds"] for r in solved]}
+            hunt[level] = {"n": len(full.specs), "cpu": [r["timing"]["cpu_seconds"] for r in solved]}
             cols = max((r["result"]["n_cols"] for r in solved), default=0)
             print(
                 f"hunt {level}: {len(full.specs)} LPs in the grid; a sample of {len(sample.specs)} on 2 workers in "
                 f"{wall:.1f} s ({summary.failed} failed, {len(solved)} solved to optimality); "
-                f"per LP {describe_times(hunt[level]['times'])}; largest {cols} columns; "
+                f"CPU per LP {describe_times(hunt[level]['cpu'])}; largest {cols} columns; "
                 f"record {summary.bytes_received / summary.total:.0f} B, "
                 f"spec {summary.bytes_sent / summary.total:.0f} B, Dask call {dask_call_bytes(sample):.0f} B; {load()}"
             )
@@ -239,7 +245,7 @@ def main() -> None:
     workers = args.nodes * args.cores_per_node
     print(f"\nestimate for {args.nodes} nodes x {args.cores_per_node} cores = {workers} single-threaded workers:")
     for level, figures in hunt.items():
-        for line in estimate(level, figures["n"], figures["times"], overhead, start2, workers):
+        for line in estimate(level, figures["n"], figures["cpu"], overhead[1], start2, workers):
             print(line)
     print(f"\nloads at the end: {load()}; working folder {work}")
 

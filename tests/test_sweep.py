@@ -14,13 +14,9 @@ from fractions import Fraction
 import cloudpickle
 import numpy as np
 import pytest
-import sympy
 from distributed import Client, LocalCluster
 
-from tumcheck.certificate import verify_certificate
-from tumcheck.cli import main
 from tumcheck.errors import InputError
-from tumcheck.matrices import build_matrix
 from tumcheck.sweep import (
     HUNT_TIMING_KEYS,
     MAIN_THREAD_MODULES,
@@ -44,7 +40,8 @@ from tumcheck.sweep import (
 )
 
 # The task functions defined below travel to the workers by value, since the
-# worker processes cannot import this test module by name.
+# worker processes cannot rely on importing this test module by name.  Workers
+# that can import it do so, so heavier imports live inside the tests that use them.
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
 
 
@@ -251,7 +248,7 @@ def test_timing_keys_are_kept_apart_from_results(tmp_path, client):
     run_sweep(timed_task, specs, tmp_path, client=client, progress=False, timing_keys=keys)
     for record in load_results(tmp_path).values():
         assert record["result"] == {"value": record["spec"]["seed"] % 7, "nested": {"kept": 1}}
-        assert set(record["timing"]) == {"wall_seconds", "started", "worker", "fields"}
+        assert set(record["timing"]) == {"wall_seconds", "cpu_seconds", "started", "worker", "fields"}
         assert set(record["timing"]["fields"]) == {"elapsed", "nested.elapsed"}
         merged = merge_timing(record)
         assert merged["nested"] == {"kept": 1, "elapsed": record["timing"]["fields"]["nested.elapsed"]}
@@ -322,6 +319,10 @@ def test_search_sweep_specs_are_plain_seeded_and_checked():
 
 @pytest.mark.parametrize("matrix, method, max_size", [("B", "det", 8), ("D", "camion", 20)])
 def test_search_sweep_finds_certificates_that_check_independently(tmp_path, client, matrix, method, max_size):
+    import sympy
+
+    from tumcheck.matrices import build_matrix
+
     sweep = search_sweep((1, 1, 1), 2, matrix=matrix, method=method, max_size=max_size, tries=150, seeds=3)
     summary = sweep.run(tmp_path, client=client, progress=False)
     assert (summary.done, summary.failed) == (3, 0)
@@ -348,6 +349,8 @@ def test_search_sweep_finds_certificates_that_check_independently(tmp_path, clie
 
 
 def test_cli_sweep_search_runs_resumes_and_reports(tmp_path, cluster, capsys):
+    from tumcheck.cli import main
+
     argv = ["sweep", "search", "--matrix", "B", "--max-size", "6", "--tries", "100", "--no-progress"]
     argv += ["--scheduler", cluster.scheduler_address, "--out", str(tmp_path)]
     assert main([*argv, "--seeds", "2"]) == 0
@@ -388,6 +391,7 @@ def test_cli_sweep_hunt_builds_the_hunt_grid(tmp_path):
 
 def test_phase_table_sweep_with_cmr_on_workers_writes_a_verified_table(tmp_path, cluster):
     """phase_cell runs CMR, whose import must happen on a worker's main thread: the sweep preloads it."""
+    from tumcheck.certificate import verify_certificate
     from tumcheck.phase import phase_cell
 
     sweep = phase_table_sweep(["1x1x0"], [2], cmr=True)
@@ -412,3 +416,26 @@ def test_phase_table_sweep_with_cmr_on_workers_writes_a_verified_table(tmp_path,
     assert "| (1, 1, 0) | 2 | 6 x 8 | TU; CMR TU" in table.read_text()
     assert verify_certificate(tmp_path / certificates[0]).ok
     assert describe_results("phase-table", records) == ["cells: NOT TU 1, TU 2"]
+    # A stored certificate that no longer checks out stops the table from being written.
+    lines = store_lines(tmp_path)
+    tampered = [json.loads(line) for line in lines]
+    for record in tampered:
+        if record["result"]["certificate"]:
+            record["result"]["certificate"]["submatrix"]["determinant"] *= -1
+    (tmp_path / STORE_NAME).write_text("".join(json.dumps(r) + "\n" for r in tampered))
+    with pytest.raises(RuntimeError, match="certificate of cell certificates/1x1x0-k2-D.json rejected"):
+        write_phase_table(tmp_path)
+
+
+def test_cli_sweep_phase_table_writes_the_table(tmp_path, cluster, capsys):
+    from tumcheck.cli import main
+
+    argv = ["sweep", "phase-table", "--shapes", "1x1x0", "--max-edge-sq", "2", "--cmr", "never", "--no-progress"]
+    argv += ["--scheduler", cluster.scheduler_address, "--out", str(tmp_path)]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "sweep phase-table: 3 tasks: 3 done, 0 skipped, 0 failed" in out
+    assert "cells: NOT TU 1, TU 2" in out and "1 certificates, each re-checked by the verifier" in out
+    assert "| (1, 1, 0) | 2 | 6 x 8 | TU |" in (tmp_path / "phase-table.md").read_text()
+    assert main(["sweep", "phase-table", "--shapes", "1x1", "--out", str(tmp_path)]) == 2
+    assert "shape='1x1'" in capsys.readouterr().err

@@ -15,15 +15,17 @@ maps one specification to one result (a dict of plain data).
 * ``client=`` uses a ``distributed.Client`` the caller already holds.
 
 **The store.**  Each finished task is appended at once (written, flushed and
-fsync-ed) as one line of ``results.jsonl`` in the output folder, keyed by
-:func:`spec_key`, the SHA-256 of the spec's canonical JSON.  A record is::
+fsync-ed together with whatever else finished at the same moment) as one line
+of ``results.jsonl`` in the output folder, keyed by :func:`spec_key`, the
+SHA-256 of the spec's canonical JSON.  A record is::
 
     {"key": ..., "spec": {...}, "status": "done" | "failed",
      "result": {...} | null, "error": null | {"type", "message", "traceback"},
-     "timing": {"wall_seconds", "started", "worker", "fields": {...}}}
+     "timing": {"wall_seconds", "cpu_seconds", "started", "worker", "fields": {...}}}
 
 Everything that varies from run to run lives in ``timing``: the task's wall
-time, its start (Unix time), the worker that ran it, and under ``fields`` the
+time and CPU time (of its worker process, all threads, while it ran), its
+start (Unix time), the worker that ran it, and under ``fields`` the
 result fields named in ``timing_keys`` (dotted paths such as
 ``"cmr.seconds"``; :func:`merge_timing` puts them back).  All other fields
 depend only on the spec, so two runs of a sweep give the same
@@ -50,11 +52,23 @@ task runs.
 **Faults.**  A task that raises is recorded with its error and the sweep goes
 on.  A worker process that dies takes only its running tasks with it: the
 scheduler reruns them elsewhere (up to ``distributed.scheduler.allowed-failures``
-deaths per task, then the task is recorded as failed with ``KilledWorker``).
+deaths per task, then the task is recorded as failed with ``KilledWorker``),
+and the local cluster's nanny starts a new worker.  ``time_limit`` stops
+waiting; the tasks left run when the sweep is run again.
+
+**Granularity.**  Dask spends about a millisecond per task (more on a busy
+machine); for tasks of a few milliseconds ``chunksize`` runs several specs
+per Dask task.
 
 Built-in sweeps (:func:`phase_table_sweep`, :func:`hunt_sweep`,
 :func:`search_sweep`) turn plain parameters into a :class:`Sweep`: its spec
-list, its task function and its timing keys.
+list, its task function, its timing keys and the modules its workers must
+import first.  On the command line::
+
+    tumcheck sweep phase-table|hunt|search [--workers N | --scheduler tcp://HOST:PORT] --out DIR
+                   [--seeds N] [--chunksize K] [--time-limit SECONDS]
+
+shows a progress bar over tasks and ends with the summary.
 
 Example
 -------
@@ -326,6 +340,9 @@ def _run_task(canonical: str, task_function: Callable, timing_keys: tuple[str, .
     spec = json.loads(canonical)
     started = time.time()
     clock = time.perf_counter()
+    # CPU time of the whole worker process (solvers may run in threads of their own, as highspy does):
+    # what the task costs, whatever else shares the core.
+    cpu_clock = time.process_time()
     fields: dict[str, Any] = {}
     try:
         _seed_globals(spec)
@@ -336,6 +353,7 @@ def _run_task(canonical: str, task_function: Callable, timing_keys: tuple[str, .
         record = {"status": "failed", "result": None, "error": _error_dict(exc)}
     timing = {
         "wall_seconds": time.perf_counter() - clock,
+        "cpu_seconds": time.process_time() - cpu_clock,
         "started": started,
         "worker": f"{socket.gethostname()}:{os.getpid()}",
         "fields": fields,
@@ -832,10 +850,10 @@ def _positive_int(value: Any, name: str) -> int:
 
 def _shape(value: Any, name: str = "shape") -> list[int]:
     if isinstance(value, str):  # "NXxNYxNZ", as on the command line
-        value = value.lower().split("x")
-        if not all(part.strip().isdigit() for part in value):
-            raise InputError(f"{name}={'x'.join(value)!r} must be NXxNYxNZ, e.g. 2x2x1")
-        value = [int(part) for part in value]
+        parts = value.lower().split("x")
+        if len(parts) != 3 or not all(part.strip().isdigit() for part in parts):
+            raise InputError(f"{name}={value!r} must be NXxNYxNZ, e.g. 2x2x1")
+        value = [int(part) for part in parts]
     try:
         shape = [int(n) for n in value]
     except (TypeError, ValueError):
@@ -848,7 +866,7 @@ def _shape(value: Any, name: str = "shape") -> list[int]:
 #: Modules that must be imported in a worker's main thread: passagemath-cmr (the CMR oracle of
 #: :mod:`tumcheck.cmr`) loads cysignals, which installs signal handlers when imported.
 MAIN_THREAD_MODULES = ("sage.matrix.matrix_cmr_sparse",)
-PHASE_TIMING_KEYS = ("seconds", "build_seconds", "cmr.seconds", "certificate.search.stats.seconds")
+PHASE_TIMING_KEYS = ("seconds", "build_seconds", "cmr.seconds")
 
 
 def phase_table_sweep(
