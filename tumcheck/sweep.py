@@ -103,12 +103,15 @@ from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from distributed.diagnostics.plugin import WorkerPlugin
 
 from tumcheck.errors import InputError
+
+if TYPE_CHECKING:
+    from distributed import Client
 
 __all__ = [
     "SweepSummary",
@@ -410,6 +413,14 @@ def load_results(out_dir: str | Path) -> dict[str, dict]:
     """The records of a sweep's store, by key: the last ``done`` record of each key, else its last record.
 
     Torn or unreadable lines (an interrupted write) are skipped.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as out:
+    ...     _ = (Path(out) / STORE_NAME).write_text(
+    ...         '{"key": "k", "status": "failed"}\\n{"key": "k", "status": "done"}\\n{"key": "j", "sta')
+    ...     records = load_results(out)
+    >>> {key: record["status"] for key, record in records.items()}
+    {'k': 'done'}
     """
     return _read_store(Path(out_dir) / STORE_NAME)[0]
 
@@ -542,7 +553,7 @@ def _default_workers() -> int:
         return os.cpu_count() or 1
 
 
-def _check_connection(workers: int | None, scheduler: str | None, client) -> None:
+def _check_connection(workers: int | None, scheduler: str | None, client: Client | None) -> None:
     if sum(x is not None for x in (workers, scheduler, client)) > 1:
         raise InputError("give at most one of workers (a local cluster), scheduler (an address) and client")
     if scheduler is not None and (not isinstance(scheduler, str) or "://" not in scheduler):
@@ -552,7 +563,7 @@ def _check_connection(workers: int | None, scheduler: str | None, client) -> Non
 
 
 @contextlib.contextmanager
-def _connect(workers: int | None, scheduler: str | None, client) -> Iterator[Any]:
+def _connect(workers: int | None, scheduler: str | None, client: Client | None) -> Iterator[Client]:
     """The Client to run on: the caller's, one to ``scheduler``, or one to a new LocalCluster (closed after)."""
     _check_connection(workers, scheduler, client)
     if client is not None:
@@ -585,7 +596,7 @@ def run_sweep(
     *,
     workers: int | None = None,
     scheduler: str | None = None,
-    client=None,
+    client: Client | None = None,
     progress: bool = True,
     timing_keys: Collection[str] = (),
     time_limit: float | None = None,
@@ -953,7 +964,13 @@ def hunt_sweep(
     seeds ``base_seed, ..., base_seed + seeds - 1``; each task carries its own
     seed, and :func:`tumcheck.fig5.hunt_task` solves its LP with HiGHS and
     checks the integrality of the optimum exactly.  Build and solve times go
-    to the records' ``timing``.
+    to the records' ``timing``.  Each LP has a time limit of its own (see
+    :func:`tumcheck.fig5.hunt_task`), so on a slower machine an LP can end
+    with status ``"time_limit"`` where a faster one solves it.
+
+    >>> sweep = hunt_sweep("small", seeds=2, base_seed=10)
+    >>> sweep.name, len(sweep.specs), sorted({s["seed"] for s in sweep.specs})
+    ('hunt', 850, [10, 11])
     """
     from tumcheck.fig5 import hunt_specs, hunt_task
 
