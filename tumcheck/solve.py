@@ -983,7 +983,9 @@ def solve(
     LP).
     """
     if method != "highs":
-        raise InputError(f"unknown method {method!r}: only 'highs' is implemented")
+        # Column generation over the quadrangles was tried and dropped: the restricted masters either
+        # needed most of the columns or made the simplex crawl.
+        raise InputError(f"unknown method {method!r}: only 'highs' is implemented (no column generation)")
     start = time.perf_counter()
     model = build_model(space, boundary, energy, formulation, drop_flat_folds, max_memory=max_memory, progress=progress)
 
