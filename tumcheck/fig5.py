@@ -82,6 +82,17 @@ FIG5_CASES: list[dict[str, Any]] = [
     {"name": "saddle-2", "shape": [2, 2, 2], "max_edge_sq": 3, "boundary": "saddle:2", "conormal": "centroid"},
     {"name": "dome-circle", "shape": [4, 4, 2], "max_edge_sq": 5, "boundary": "circle:2", "conormal": "up"},
     {"name": "cup-4x4", "shape": [4, 4, 2], "max_edge_sq": 9, "boundary": "rect:4x4", "conormal": "up"},
+    # What the hunt found (proofs/fractional-halves-saddle-222.json): not the Willmore energy but
+    # Willmore weights times seeded factors in [0, 2].
+    {
+        "name": "saddle-perturbed",
+        "shape": [2, 2, 2],
+        "max_edge_sq": 3,
+        "boundary": "saddle:2",
+        "conormal": "above",
+        "perturbation": {"kind": "relative", "scale": 1.0},
+        "seed": 3,
+    },
 ]
 
 
@@ -162,7 +173,7 @@ def hunt_boundary(space: TriangleSpace, boundary: str, conormal: str):
         except ValueError:
             raise InputError(f"bad saddle spec {boundary!r}: expected saddle:W[@Z]") from None
         triangles = _rule_conormals(space, curve, conormal)
-        return from_curves(space, [curve], conormal_triangles=triangles, name=f"{boundary} ({conormal})")
+        return from_curves(space, [curve], conormal_triangles=triangles, name=boundary)
     return parse_boundary(space, boundary, conormal)
 
 
@@ -600,15 +611,20 @@ def fig5_case(
 
     Returns plain data: sizes, times, objective, the integrality report (how
     many fractional entries, which exact values), mesh statistics, file names,
-    and, when fractional, the ILP comparison.
+    and, when fractional, the ILP comparison.  A case with a ``perturbation``
+    (and ``seed``) uses the hunt's exact cost (:func:`hunt_model`).
     """
     from tumcheck.surface import SurfaceMesh, mesh_statistics, render_png, write_mesh
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    space = _space_of(case)
-    boundary = hunt_boundary(space, case["boundary"], case.get("conormal", "inward"))
-    model = build_model(space, boundary, case.get("energy", "willmore"), progress=progress)
+    if "perturbation" in case:
+        model, _, _ = hunt_model(case)
+        space, boundary = model.space, model.boundary
+    else:
+        space = _space_of(case)
+        boundary = hunt_boundary(space, case["boundary"], case.get("conormal", "inward"))
+        model = build_model(space, boundary, case.get("energy", "willmore"), progress=progress)
     lp = solve_lp(model, time_limit=time_limit, progress=progress)
     report = lp.integrality
     row: dict[str, Any] = {
@@ -617,6 +633,7 @@ def fig5_case(
         "max_edge_sq": space.max_edge_sq,
         "boundary": boundary.name,
         "conormal": case.get("conormal", "inward"),
+        "energy": model.energy if "perturbation" not in case else f"{model.energy}, perturbed {case['perturbation']}",
         "n_rows": model.n_rows,
         "n_cols": model.n_cols,
         "n_triangle_columns": model.n_triangle_columns,
@@ -637,7 +654,7 @@ def fig5_case(
         stats = mesh_statistics(mesh)
         row["mesh"] = stats.as_dict()
         row["mesh_summary"] = str(stats)
-        verdict = "integral" if row["integral"] else f"{row['n_fractional']} fractional"
+        verdict = "integral" if row["integral"] else f"{row['n_fractional']} fractional entries (red)"
         title = f"{case['name']}: {boundary.name}, {space}\nobjective {lp.objective:.4f}, {verdict}"
         row["picture"] = render_png(mesh, out / f"{case['name']}.png", title=title).name
         row["obj"] = write_mesh(mesh, out / f"{case['name']}.obj").name
@@ -653,8 +670,8 @@ def write_series_markdown(rows: list[dict], path: str | Path) -> Path:
     lines = [
         "# Fig. 5 series: LP relaxation (9) at increasing richness",
         "",
-        "| case | space | boundary | rows x cols | build s | solve s | objective | result | mesh |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| case | space | boundary | energy | rows x cols | build s | solve s | objective | result | mesh |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         objective = "-" if r["objective"] is None else f"{r['objective']:.6g}"
@@ -673,6 +690,7 @@ def write_series_markdown(rows: list[dict], path: str | Path) -> Path:
         )
         lines.append(
             f"| {r['name']} | {tuple(r['shape'])}, max_edge_sq {r['max_edge_sq']} | {r['boundary']} ({r['conormal']}) "
+            f"| {r['energy']} "
             f"| {r['n_rows']} x {r['n_cols']} | {r['build_seconds']:.2f} | {r['solve_seconds']:.2f} | {objective} "
             f"| {result} | {mesh_text} |"
         )
