@@ -1690,7 +1690,7 @@ def reproduce_theorem1(
     *,
     confirm: bool = False,
     time_limit: float | None = None,
-    confirm_time_limit: float | None = 900.0,
+    confirm_time_limit: float | None = 1800.0,
     progress: bool = False,
 ) -> dict:
     """Write the Theorem 1 reproduction to ``out_dir`` and return a summary (plain data plus paths).
@@ -1702,9 +1702,9 @@ def reproduce_theorem1(
     :func:`tumcheck.certificate.verify_certificate` as it is written).  With
     ``confirm`` the minimal violators are also confirmed by the exhaustive
     search below their size, each within ``confirm_time_limit`` seconds (here:
-    under a minute for the cube with ``max_edge_sq=2``, about ten minutes for
-    D with ``max_edge_sq=3``; a search cut off by the limit is reported with the
-    order it completed).
+    under a minute per case for the cube with ``max_edge_sq=2``, 11 and 21
+    minutes for D with ``max_edge_sq=3`` with and without flat folds; a search
+    cut off by the limit is reported with the order it completed).
     """
     from tqdm import tqdm
 
