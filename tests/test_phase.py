@@ -91,3 +91,13 @@ def test_full_phase_table(tmp_path):
         (tuple(c["shape"]), c["max_edge_sq"], c["matrix"], c["drop_flat_folds"]) for c in cells if c["verdict"] == "TU"
     }
     assert all(k == 1 or shape == (1, 1, 0) for shape, k, _, _ in tu)
+
+
+def test_unknown_cmr_option_is_named():
+    import pytest
+
+    from tumcheck.errors import InputError
+    from tumcheck.phase import phase_cell
+
+    with pytest.raises(InputError, match="cmr='never'"):
+        phase_cell({"shape": [1, 1, 0], "max_edge_sq": 2, "matrix": "D", "cmr": "never"})

@@ -163,6 +163,8 @@ def phase_cell(spec: dict) -> dict:
         untimed = dataclasses.replace(verdict, stats={k: v for k, v in verdict.stats.items() if k != "seconds"})
         cell["certificate"] = certificate_of(untimed, labelled)
     use_cmr = spec.get("cmr", "auto")
+    if use_cmr not in (True, False, "auto"):
+        raise InputError(f"phase cell option cmr={use_cmr!r} must be True, False or 'auto'")
     if use_cmr == "auto":  # CMR on every TU cell (a second proof) and on small NOT TU ones (a cross-check)
         use_cmr = verdict.verdict != "NOT TU" or cols <= CMR_AUTO_COLUMNS
     if use_cmr and space.n_triangles:
@@ -174,12 +176,12 @@ def _cmr_cell(labelled, time_limit: float) -> dict:
     """CMR's answer for the cell's matrix (None entries if CMR is not installed)."""
     try:
         from tumcheck.cmr import cmr_tu
-    except ImportError as exc:  # pragma: no cover - CMR is a test dependency
+    except ImportError as exc:  # pragma: no cover - passagemath-cmr is a dependency, but may be broken
         return {"verdict": None, "message": f"CMR unavailable: {exc}", "seconds": 0.0}
     started = time.perf_counter()
     try:
         verdict = cmr_tu(labelled, time_limit=time_limit)
-    except ImportError as exc:  # pragma: no cover
+    except (ImportError, InputError) as exc:  # pragma: no cover - cmr_tu reports a missing CMR as InputError
         return {"verdict": None, "message": f"CMR unavailable: {exc}", "seconds": 0.0}
     return {
         "verdict": verdict.verdict,
