@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -427,6 +428,29 @@ def _run_reproduce_phase_table(args) -> int:
 
 
 _REPRODUCE_TARGETS.append(_add_reproduce_phase_table)
+
+
+# ---------------------------------------------------------- reproduce all
+def _add_reproduce_all(targets) -> None:
+    p = targets.add_parser("all", help="Theorem 1, the phase table and Fig. 5 into one HTML report")
+    p.add_argument("--out", required=True, help="report folder (index.html, one sub-folder per part)")
+    p.add_argument("--full", action="store_true", help="also the exhaustive minimality proofs and the larger hunt")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=_run_reproduce_all)
+
+
+def _run_reproduce_all(args) -> int:
+    from tumcheck.report import reproduce_all
+
+    summary = reproduce_all(args.out, full=args.full, progress=not args.no_progress)
+    for part, seconds in summary["seconds"].items():
+        print(f"{part}: {seconds:.1f} s")
+    print(f"certificates: {'all re-checked OK' if summary['certificates_ok'] else 'SOME REJECTED'}")
+    print(f"report: {Path(summary['index']).resolve()}")
+    return 0 if summary["certificates_ok"] else 1
+
+
+_REPRODUCE_TARGETS.append(_add_reproduce_all)
 
 
 # ------------------------------------------------------------------- main
