@@ -37,7 +37,7 @@ import time
 from pathlib import Path
 
 import cloudpickle
-from distributed import Client, LocalCluster
+from distributed import Client
 
 from tumcheck.sweep import (
     _run_chunk,
@@ -45,6 +45,7 @@ from tumcheck.sweep import (
     example_task,
     hunt_sweep,
     load_results,
+    local_cluster,
     phase_table_sweep,
     run_sweep,
     seeded_specs,
@@ -69,12 +70,10 @@ def warm_up() -> None:
     hunt_task({"shape": [1, 1, 1], "max_edge_sq": 2, "boundary": "rect:1x1", "conormal": "up", "seed": 0})
 
 
-def cluster(workers: int) -> tuple[LocalCluster, Client, float]:
+def cluster(workers: int) -> tuple[object, Client, float]:
     """A local cluster whose workers have done every import the tasks need, and the seconds that took."""
     start = time.perf_counter()
-    local = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50
-    )
+    local = local_cluster(workers, silence_logs=50)  # the cluster run_sweep would start
     client = Client(local, set_as_default=False)
     client.run(warm_up)  # so that the timed sweeps measure tasks, not first imports
     return local, client, time.perf_counter() - start
@@ -120,32 +119,34 @@ def describe_times(times: list[float]) -> str:
 def estimate(level: str, n: int, cpu: list[float], overhead: float, start: float, workers: int) -> list[str]:
     """The worked estimate of one hunt level on ``workers`` single-threaded workers.
 
-    Model: makespan T ~ start + max(N t / W, N o / c, t_max) for N tasks of
-    mean CPU time t and longest t_max, on W workers, with o the cost per Dask
-    task of handing it out and storing its record (the scheduler and the
-    client do these one after the other) and c specs per Dask task.
+    N tasks of mean CPU time t (longest t_max) on W workers, with o the cost
+    per Dask task of handing it out and storing its record (one scheduler and
+    one client do these one after the other, so at most 1 / o tasks per
+    second), and c specs per Dask task:
+
+    * N <= W: every LP gets a core (c = 1); makespan ~ start + max(N o, t_max);
+    * N >> W: the workers consume W / t tasks per second, so c >= W o / t keeps
+      dispatch below compute; makespan ~ start + N t / W + t_max + c t, which
+      is within 10 % of N t / W once N >= 10 W (t_max + c t) / t.
     """
     mean, longest = statistics.fmean(cpu), max(cpu)
     work = n * mean
     lines = [
         f"hunt {level}: N = {n} LPs of mean CPU time t = {mean * 1e3:.0f} ms (longest t_max = {longest:.2f} s), "
-        f"work N t = {work:.0f} core-s; on this machine's 2 cores at least {work / 2:.0f} s"
+        f"work N t = {work:.0f} core-s: on this machine's 2 cores at least {work / 2:.0f} s"
     ]
-    for label, o in (("as measured here, scheduler and client sharing 2 busy cores", overhead), ("Dask's ~1 ms", 1e-3)):
+    for label, o in (("Dask's ~1 ms", 1e-3), ("as measured here, scheduler and client on the 2 busy cores", overhead)):
+        as_is = start + max(n * o, longest, work / workers)
         chunk = max(1, math.ceil(workers * o / mean))
-        makespan = start + max(work / workers, n * o / chunk, longest)
+        needed = math.ceil(10 * workers * (longest + chunk * mean) / mean)
         lines.append(
-            f"  o = {o * 1e3:.1f} ms per Dask task ({label}): {workers} workers take W / t = {workers / mean:.0f} "
-            f"tasks/s while one scheduler hands out 1 / o = {1 / o:.0f}, so chunksize c >= W o / t = {chunk}; then "
-            f"T ~ {start:.0f} s start + max(N t / W = {work / workers:.2f} s, N o / c = {n * o / chunk:.2f} s, "
-            f"t_max = {longest:.2f} s) = {makespan:.1f} s, a speed-up of {work / makespan:.0f}x over one core"
+            f"  o = {o * 1e3:.1f} ms per Dask task ({label}): the grid as it is (N <= W, chunksize 1) takes "
+            f"~ {start:.0f} s start + max(N o = {n * o:.1f} s, t_max = {longest:.2f} s) = {as_is:.1f} s, "
+            f"{work / as_is:.0f}x one core; {workers} busy workers would take W / t = {workers / mean:.0f} LPs/s "
+            f"against 1 / o = {1 / o:.0f} dispatched, so a grid that fills them needs chunksize >= W o / t = {chunk} "
+            f"and N >= 10 W (t_max + c t) / t = {needed:.2g} LPs ({needed / n:.0f}x this grid) to run within 10 % "
+            f"of N t / W"
         )
-    fill = math.ceil(workers * longest / mean)
-    lines.append(
-        f"  the grid is too small for {workers} workers: its makespan is the longest LP; they pay off from about "
-        f"N = W t_max / t = {fill} LPs (about {fill / n:.0f}x this grid, e.g. {math.ceil(4 * fill / n)} seeds "
-        f"instead of 4), where compute time catches up with t_max"
-    )
     return lines
 
 

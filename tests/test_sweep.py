@@ -14,7 +14,7 @@ from fractions import Fraction
 import cloudpickle
 import numpy as np
 import pytest
-from distributed import Client, LocalCluster
+from distributed import Client
 
 from tumcheck.errors import InputError
 from tumcheck.sweep import (
@@ -28,6 +28,7 @@ from tumcheck.sweep import (
     example_task,
     hunt_sweep,
     load_results,
+    local_cluster,
     merge_timing,
     phase_table_sweep,
     run_sweep,
@@ -71,9 +72,7 @@ def store_lines(out) -> list[str]:
 
 @pytest.fixture(scope="module")
 def cluster():
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50
-    ) as local:
+    with local_cluster(2, silence_logs=50) as local:
         yield local
 
 
@@ -270,7 +269,7 @@ def test_a_killed_worker_costs_only_its_tasks(tmp_path):
     """SIGKILL one worker process of two mid-sweep: its tasks rerun and the results match an undisturbed run."""
     specs = seeded_specs([{"draws": 3, "index": i, "sleep": 0.25} for i in range(16)], base_seed=9)
     with (
-        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50) as lc,
+        local_cluster(2, silence_logs=50) as lc,
         Client(lc, set_as_default=False) as faulty,
     ):
         pids = faulty.run(os.getpid)

@@ -116,6 +116,7 @@ if TYPE_CHECKING:
 __all__ = [
     "SweepSummary",
     "run_sweep",
+    "local_cluster",
     "load_results",
     "spec_key",
     "canonical_spec",
@@ -569,24 +570,40 @@ def _connect(workers: int | None, scheduler: str | None, client: Client | None) 
     if client is not None:
         yield client
         return
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None:
         with Client(scheduler, timeout="10s", set_as_default=False) as remote:
             yield remote
         return
-    cluster = LocalCluster(
-        n_workers=workers or _default_workers(),
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=":0",
-        silence_logs=logging.ERROR,
-    )
+    cluster = local_cluster(workers or _default_workers())
     try:
         with Client(cluster, set_as_default=False) as local:
             yield local
     finally:
         cluster.close()
+
+
+def local_cluster(workers: int, *, silence_logs: int = logging.ERROR):
+    """The ``LocalCluster`` a sweep starts: ``workers`` single-threaded worker processes.
+
+    The scheduler hands a worker its next task only when the worker is idle
+    (``distributed.scheduler.worker-saturation`` 1.0; Dask's default 1.1 also
+    queues one task on each busy worker, where it can wait behind a long task
+    while another worker idles).  An existing cluster keeps its own setting.
+    The dashboard gets a free port.
+    """
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+        return LocalCluster(
+            n_workers=_positive_int(workers, "workers"),
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
+            silence_logs=silence_logs,
+        )
 
 
 def run_sweep(
