@@ -965,7 +965,7 @@ def solve(
     energy: str = "willmore",
     *,
     ilp: bool = False,
-    method: Literal["highs"] = "highs",
+    method: Literal["highs", "colgen"] = "highs",
     formulation: Literal["D", "B"] = "D",
     drop_flat_folds: bool = False,
     lp_method: Literal["simplex", "ipm"] = "simplex",
@@ -980,12 +980,23 @@ def solve(
     each solve.  When the LP optimum is fractional and ``gap`` is set, the ILP
     is solved too and the comparison is attached as ``result.gap``.  With
     ``ilp`` the returned result is the ILP's (with ``gap`` comparing it to the
-    LP).
+    LP).  ``method="colgen"`` hands the LP to :func:`tumcheck.colgen.solve_colgen`
+    (row and column generation; no ILP, no gap).
     """
-    if method != "highs":
-        # Column generation over the quadrangles was tried and dropped: the restricted masters either
-        # needed most of the columns or made the simplex crawl.
-        raise InputError(f"unknown method {method!r}: only 'highs' is implemented (no column generation)")
+    if method not in ("highs", "colgen"):
+        raise InputError(f"unknown method {method!r}: expected 'highs' or 'colgen'")
+    if method == "colgen":
+        import importlib.util
+
+        if ilp or formulation != "D":
+            raise InputError("column generation (tumcheck.colgen) solves the LP relaxation (9) of D only")
+        if importlib.util.find_spec("tumcheck.colgen") is None:
+            raise InputError("method 'colgen' needs tumcheck.colgen, which this installation lacks")
+        from tumcheck.colgen import solve_colgen
+
+        return solve_colgen(
+            space, boundary, energy, drop_flat_folds=drop_flat_folds, time_limit=time_limit, progress=progress
+        )
     start = time.perf_counter()
     model = build_model(space, boundary, energy, formulation, drop_flat_folds, max_memory=max_memory, progress=progress)
 
