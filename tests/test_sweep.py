@@ -183,6 +183,11 @@ def test_one_worker_and_two_workers_give_identical_stores(tmp_path, cluster, cli
     assert without_timing(load_results(tmp_path / "chunked")) == without_timing(records_one)
     assert records_one != records_two  # the timing fields do differ ...
     assert len({r["timing"]["worker"] for r in records_two.values()}) == 2  # ... and both workers ran tasks
+    # The store reads as a table for analysis, failed records and all.
+    import pyarrow.json
+
+    table = pyarrow.json.read_json(tmp_path / "one" / STORE_NAME)
+    assert table.num_rows == 10 and table.column("status").to_pylist().count("failed") == 2
     # Every result is the task's own value for its spec, computed here in-process.
     for record in records_one.values():
         if record["spec"]["fail"]:

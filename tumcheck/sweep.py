@@ -36,7 +36,7 @@ last line from a crash is detected and skipped), whereas Parquet files are
 written whole, so one task per row would mean one file per task or rewriting
 the file; and results are nested, ragged dicts (certificates, fraction lists)
 that fit no fixed Arrow schema.  For analysis, ``pyarrow.json.read_json``
-reads the store directly.  ``sweep.json`` beside it names the task function,
+reads the store directly as long as each field keeps one type.  ``sweep.json`` beside it names the task function,
 so that a folder never mixes two sweeps.
 
 **Resume.**  Re-running a sweep into the same folder skips every spec whose
@@ -470,11 +470,18 @@ class _Store:
             self._check_manifest(task)
             self.statuses, self.unreadable = _read_store(self.path, statuses_only=True)
             self._file = self.path.open("a", encoding="ascii")
-            if self.path.stat().st_size and not self.path.read_bytes().endswith(b"\n"):
+            if not self._ends_with_newline():
                 self._file.write("\n")  # end a torn last line so the next record starts clean
         except BaseException:
             self._lock.close()
             raise
+
+    def _ends_with_newline(self) -> bool:
+        with self.path.open("rb") as handle:
+            if handle.seek(0, os.SEEK_END) == 0:
+                return True
+            handle.seek(-1, os.SEEK_END)
+            return handle.read(1) == b"\n"
 
     def _check_manifest(self, task: str) -> None:
         from tumcheck import __version__
