@@ -85,6 +85,18 @@ def _add_sweep_options(p) -> None:
 def _add_sweep(sub) -> None:
     p = sub.add_parser("sweep", help="run a phase table, fractional-vertex hunt or randomized TU search on Dask")
     kinds = p.add_subparsers(dest="sweep", required=True)
+    phase = kinds.add_parser("phase-table", help="the TU phase table: one cell (matrix of a space) per task")
+    phase.add_argument("--shapes", nargs="+", metavar="NXxNYxNZ", help="default: 1x1x0 1x1x1 2x2x1 2x2x2")
+    phase.add_argument("--max-edge-sq", type=int, nargs="+", metavar="K", help="default: 1 2 3 4 5")
+    phase.add_argument("--cell-time-limit", type=float, default=120.0, help="seconds per walk search (default 120)")
+    phase.add_argument("--cmr", choices=["auto", "always", "never"], default="auto", help="CMR cross-checks")
+    phase.add_argument("--cmr-time-limit", type=float, default=30.0, help="seconds per CMR run (default 30)")
+    _add_sweep_options(phase)
+    hunt = kinds.add_parser("hunt", help="the fractional-vertex hunt: one LP per task")
+    hunt.add_argument("--level", choices=["small", "default", "large"], default="small", help="triangle spaces")
+    hunt.add_argument("--seeds", type=int, default=4, help="perturbation seeds per grid point")
+    hunt.add_argument("--base-seed", type=int, default=0, help="the seeds are BASE .. BASE + SEEDS - 1")
+    _add_sweep_options(hunt)
     search = kinds.add_parser("search", help="randomized TU violator searches, one seed per task")
     search.add_argument("--shape", type=int, nargs=3, metavar=("NX", "NY", "NZ"), default=[1, 1, 1])
     search.add_argument("--max-edge-sq", type=int, default=2, help="largest squared edge length")
@@ -96,11 +108,6 @@ def _add_sweep(sub) -> None:
     search.add_argument("--seeds", type=int, default=8, help="number of tasks, one seed each")
     search.add_argument("--base-seed", type=int, default=0, help="the task seeds derive from it")
     _add_sweep_options(search)
-    hunt = kinds.add_parser("hunt", help="the fractional-vertex hunt: one LP per task")
-    hunt.add_argument("--level", choices=["small", "default", "large"], default="small", help="triangle spaces")
-    hunt.add_argument("--seeds", type=int, default=4, help="perturbation seeds per grid point")
-    hunt.add_argument("--base-seed", type=int, default=0, help="the seeds are BASE .. BASE + SEEDS - 1")
-    _add_sweep_options(hunt)
 
 
 def _sweep_of(args):
@@ -120,6 +127,14 @@ def _sweep_of(args):
         )
     if args.sweep == "hunt":
         return sweep.hunt_sweep(args.level, seeds=args.seeds, base_seed=args.base_seed)
+    if args.sweep == "phase-table":
+        return sweep.phase_table_sweep(
+            args.shapes,
+            args.max_edge_sq,
+            time_limit=args.cell_time_limit,
+            cmr={"auto": "auto", "always": True, "never": False}[args.cmr],
+            cmr_time_limit=args.cmr_time_limit,
+        )
     raise ValueError(f"unknown sweep {args.sweep!r}")
 
 
@@ -146,6 +161,11 @@ def _run_sweep(args) -> int:
         print(f"  ... and {len(summary.failures) - 5} more failures (see {summary.store})")
     for line in describe_results(sweep.name, summary.results()):
         print(line)
+    if sweep.name == "phase-table":
+        from tumcheck.sweep import write_phase_table
+
+        table, certificates = write_phase_table(args.out)
+        print(f"wrote {table} and {len(certificates)} certificates, each re-checked by the verifier")
     return 0 if summary.success else 1
 
 
