@@ -184,3 +184,30 @@ def test_series_of_the_two_smallest_cases(tmp_path):
     text = (tmp_path / "fig5.md").read_text()
     assert "| flat-2x2 |" in text and "integral" in text
     assert json.loads((tmp_path / "fig5.json").read_text())[1]["name"] == "cup-2x2"
+
+
+def test_cli_reproduce_fig5(tmp_path, capsys):
+    from tumcheck.cli import main
+
+    assert main(["reproduce", "fig5", "--out", str(tmp_path), "--cases", "flat-2x2", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "flat-2x2" in out and "integral" in out and (tmp_path / "flat-2x2.png").exists()
+    assert main(["reproduce", "fig5", "--out", str(tmp_path), "--cases", "nope", "--no-progress"]) == 2
+
+
+def test_cli_solve_writes_surface_and_reports(tmp_path, capsys):
+    from tumcheck.cli import main
+
+    args = ["solve", "--shape", "2", "2", "1", "--max-edge-sq", "3", "--boundary", "rect:1x1+1+1", "--conormal", "up"]
+    assert main([*args, "--out", str(tmp_path), "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "integral: every entry" in out and "expected 1248 rows x 5120 columns" in out
+    data = json.loads((tmp_path / "result.json").read_text())
+    assert data["integral"] and data["mesh"]["boundary_matches"]
+    for name in ("surface.obj", "surface.ply", "surface.png"):
+        assert (tmp_path / name).exists()
+    assert main([*args, "--max-memory", "0.01", "--quiet"]) == 2
+    assert "refusing to build: estimated" in capsys.readouterr().err
+    space = ["solve", "--shape", "4", "4", "0", "--max-edge-sq", "2", "--drop-flat-folds"]
+    assert main([*space, "--boundary", "rect:2x2+1+1", "--conormal", "outward", "--quiet"]) == 1
+    assert "infeasible" in capsys.readouterr().out

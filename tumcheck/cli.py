@@ -450,6 +450,155 @@ def _run_reproduce_phase_table(args) -> int:
 _REPRODUCE_TARGETS.append(_add_reproduce_phase_table)
 
 
+# ------------------------------------------------------------------ solve
+_AUTO_PROGRESS_COLUMNS = 200_000
+
+
+def _add_solve(sub) -> None:
+    from tumcheck.boundary import CONORMALS, SPEC_HELP
+
+    p = sub.add_parser("solve", help="solve the LP relaxation (9) (and the ILP (8)) for a boundary; check integrality")
+    _add_space_options(p)
+    p.add_argument("--boundary", required=True, help=SPEC_HELP + ", or saddle:W[@Z]")
+    p.add_argument("--conormal", default="inward", help=f"{', '.join(CONORMALS)}; saddle: centroid, above, below")
+    p.add_argument("--energy", choices=["willmore", "area", "willmore+area"], default="willmore")
+    p.add_argument("--formulation", choices=["D", "B"], default="D", help="D: eqs. (8)-(10); B: Section 2.2 (area)")
+    p.add_argument("--ilp", action="store_true", help="also solve the ILP (8) with HiGHS branch and cut")
+    p.add_argument(
+        "--method", choices=["highs", "colgen"], default="highs", help="the full model in HiGHS, or column generation"
+    )
+    p.add_argument(
+        "--lp-method", choices=["simplex", "ipm"], default="simplex", help="dual simplex, or IPM + crossover"
+    )
+    p.add_argument("--time-limit", type=float, help="seconds for the whole run (build + solves)")
+    p.add_argument("--max-memory", type=float, metavar="GB", help="refuse before building if the estimate exceeds it")
+    p.add_argument("--no-gap", action="store_true", help="do not solve the ILP when the LP optimum is fractional")
+    p.add_argument("--out", help="write surface.obj, surface.ply, surface.png and result.json here")
+    shown = p.add_mutually_exclusive_group()
+    shown.add_argument("--progress", action="store_true", help="always show build stages and the HiGHS log")
+    shown.add_argument(
+        "--quiet", action="store_true", help=f"no progress (default: shown above {_AUTO_PROGRESS_COLUMNS} columns)"
+    )
+    p.set_defaults(run=_run_solve)
+
+
+def _run_solve(args) -> int:
+    import json
+    from pathlib import Path
+
+    from tumcheck.fig5 import hunt_boundary
+    from tumcheck.lattice import TriangleSpace
+    from tumcheck.solve import check_memory, estimate_memory, solve
+
+    space = TriangleSpace(tuple(args.shape), args.max_edge_sq)
+    estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
+    print(f"{space}: expected {estimate}")
+    check_memory(estimate, args.max_memory)
+    boundary = hunt_boundary(space, args.boundary, args.conormal)
+    print(boundary)
+    progress = args.progress or (not args.quiet and estimate.n_cols > _AUTO_PROGRESS_COLUMNS)
+    energy = "area" if args.formulation == "B" else args.energy
+    result = solve(
+        space,
+        boundary,
+        energy,
+        ilp=args.ilp,
+        method=args.method,
+        formulation=args.formulation,
+        drop_flat_folds=args.drop_flat_folds,
+        lp_method=args.lp_method,
+        time_limit=args.time_limit,
+        gap=not args.no_gap,
+        max_memory=args.max_memory,
+        progress=progress,
+    )
+    print(result.summary())
+    if args.out and result.x is not None:
+        from tumcheck.surface import SurfaceMesh, mesh_statistics, render_png, write_mesh
+
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        mesh = SurfaceMesh.from_result(result)
+        stats = mesh_statistics(mesh)
+        print(f"mesh: {stats}")
+        written = [write_mesh(mesh, out / "surface.obj"), write_mesh(mesh, out / "surface.ply")]
+        written.append(render_png(mesh, out / "surface.png", title=f"{boundary.name}, {space}"))
+        report = result.integrality
+        data = {
+            "status": result.status,
+            "message": result.message,
+            "method": result.method,
+            "objective": result.objective,
+            "model": str(result.model),
+            "timings": result.timings,
+            "mip": result.mip,
+            "integral": bool(report and report.integral),
+            "vertex_proved": bool(report and report.vertex_proved),
+            "check": report.message if report else None,
+            "fractional": [
+                {"column": c, "value": v, "exact": str(report.exact_values.get(c)), "label": label}
+                for c, v, label in (report.fractional if report else [])
+            ],
+            "triangles": result.triangles.tolist(),
+            "quadrangles": result.quadrangles.tolist(),
+            "gap": result.gap.as_dict() if result.gap else None,
+            "mesh": stats.as_dict(),
+        }
+        written.append(out / "result.json")
+        (out / "result.json").write_text(json.dumps(data, indent=1))
+        print("wrote " + ", ".join(str(p) for p in written))
+    return 0 if result.status == "optimal" else 1
+
+
+# ---------------------------------------------------------- reproduce fig5
+def _add_reproduce_fig5(targets) -> None:
+    p = targets.add_parser("fig5", help="Fig. 5: LP relaxations at increasing richness; hunt for fractional optima")
+    p.add_argument("--out", required=True, help="output folder (fig5.md, fig5.json, pictures, meshes)")
+    p.add_argument("--cases", help="comma-separated case names (default: all of tumcheck.fig5.FIG5_CASES)")
+    p.add_argument("--hunt", choices=["small", "default", "large"], help="also run this level of the hunt grid")
+    p.add_argument("--seeds", type=int, default=4, help="perturbation seeds per hunt cell")
+    p.add_argument("--certify", type=int, default=0, metavar="N", help="certify the N smallest fractional optima found")
+    p.add_argument("--time-limit", type=float, help="seconds per LP of the series")
+    p.add_argument("--no-progress", action="store_true", help="no progress output")
+    p.set_defaults(run=_run_reproduce_fig5)
+
+
+def _run_reproduce_fig5(args) -> int:
+    from tumcheck.fig5 import reproduce_fig5
+
+    summary = reproduce_fig5(
+        args.out,
+        cases=args.cases.split(",") if args.cases else None,
+        hunt=args.hunt,
+        seeds=args.seeds,
+        certify=args.certify,
+        time_limit=args.time_limit,
+        progress=not args.no_progress,
+    )
+    for r in summary["series"]:
+        if r["status"] != "optimal":
+            verdict = r["status"]
+        elif r["integral"]:
+            verdict = "integral"
+        else:
+            verdict = f"FRACTIONAL ({r['n_fractional']} entries: {', '.join(r['fractional_values'][:6])})"
+        objective = "-" if r["objective"] is None else f"{r['objective']:.6g}"
+        print(
+            f"{r['name']}: {tuple(r['shape'])} k={r['max_edge_sq']} {r['boundary']} ({r['conormal']}): "
+            f"{r['n_rows']} x {r['n_cols']}, build {r['build_seconds']:.2f} s, solve {r['solve_seconds']:.2f} s, "
+            f"objective {objective}, {verdict}"
+        )
+    if "hunt" in summary:
+        print(f"hunt ({summary['hunt']['level']}): {summary['hunt']['text']}")
+        for path in summary.get("certificates", []):
+            print(f"certificate: {path}")
+    print(f"wrote {summary['markdown']}")
+    return 0
+
+
+_REPRODUCE_TARGETS.append(_add_reproduce_fig5)
+
+
 # ---------------------------------------------------------- reproduce all
 def _add_reproduce_all(targets) -> None:
     p = targets.add_parser("all", help="Theorem 1, the phase table and Fig. 5 into one HTML report")
@@ -474,7 +623,7 @@ _REPRODUCE_TARGETS.append(_add_reproduce_all)
 
 
 # ------------------------------------------------------------------- main
-_COMMANDS = [_add_build, _add_reproduce, _add_sweep, _add_tu, _add_verify]
+_COMMANDS = [_add_build, _add_reproduce, _add_sweep, _add_tu, _add_verify, _add_solve]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -82,8 +82,17 @@ FIG5_CASES: list[dict[str, Any]] = [
     {"name": "saddle-2", "shape": [2, 2, 2], "max_edge_sq": 3, "boundary": "saddle:2", "conormal": "centroid"},
     {"name": "dome-circle", "shape": [4, 4, 2], "max_edge_sq": 5, "boundary": "circle:2", "conormal": "up"},
     {"name": "cup-4x4", "shape": [4, 4, 2], "max_edge_sq": 9, "boundary": "rect:4x4", "conormal": "up"},
-    # What the hunt found (proofs/fractional-halves-saddle-222.json): not the Willmore energy but
-    # Willmore weights times seeded factors in [0, 2].
+    # What the hunt found (proofs/fractional-halves-circle-332.json, proofs/fractional-halves-saddle-222.json):
+    # not the Willmore energy but its weights times seeded factors in [0.8, 1.2] and [0, 2].
+    {
+        "name": "dome-perturbed",
+        "shape": [3, 3, 2],
+        "max_edge_sq": 5,
+        "boundary": "circle:1.5+1.5+1.5",
+        "conormal": "up",
+        "perturbation": {"kind": "relative", "scale": 0.2},
+        "seed": 3,
+    },
     {
         "name": "saddle-perturbed",
         "shape": [2, 2, 2],
