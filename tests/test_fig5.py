@@ -60,7 +60,8 @@ def test_large_certificate_re_verifies(path):
 
 @pytest.fixture(scope="module")
 def small_certificate():
-    return json.loads(PROOFS[0].read_text()) if PROOFS else certify_fractional(SMALL_SPEC)
+    smallest = min(PROOFS, key=lambda p: p.stat().st_size, default=None)
+    return json.loads(smallest.read_text()) if smallest else certify_fractional(SMALL_SPEC)
 
 
 def _tampered(certificate, edit):
