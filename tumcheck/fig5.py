@@ -545,6 +545,12 @@ def verify_fractional_certificate(certificate: dict | str | Path) -> FractionalC
     vertex; the stored dual ``y`` satisfies the basis equations (basic
     columns have zero reduced cost, basic rows zero dual) and its Lagrangian
     bound equals ``cost.x``, so the vertex is optimal.
+
+    >>> spec = {"shape": [2, 2, 1], "max_edge_sq": 3, "boundary": "rect:1x1+1+1", "conormal": "up",
+    ...         "perturbation": {"kind": "relative", "scale": 1.0}, "seed": 0}
+    >>> check = verify_fractional_certificate(certify_fractional(spec))
+    >>> check.ok, check.n_fractional, check.support_rank, check.objective
+    (True, 45, 45, Fraction(9035893, 1000000))
     """
     from sympy import ZZ
     from sympy.polys.matrices import DomainMatrix
@@ -727,7 +733,15 @@ def fig5_series(
     ilp_time_limit: float | None = 300.0,
     progress: bool = False,
 ) -> list[dict]:
-    """Run the series (default :data:`FIG5_CASES`) into ``out``: pictures, meshes, ``fig5.json``, ``fig5.md``."""
+    """Run the series (default :data:`FIG5_CASES`) into ``out``: pictures, meshes, ``fig5.json``, ``fig5.md``.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as out:
+    ...     rows = fig5_series(out, FIG5_CASES[:1])
+    ...     files = sorted(p.name for p in Path(out).iterdir())
+    >>> rows[0]["integral"], rows[0]["objective"], files[:3]
+    (True, 0.0, ['fig5.json', 'fig5.md', 'flat-2x2.obj'])
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []

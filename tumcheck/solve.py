@@ -314,6 +314,16 @@ def build_model(
     ``fix_conormal`` (B only) fixes the conormal triangles J as in eq. (2);
     without it B x = r is eq. (1) alone.  With ``max_memory`` (GB) the build
     is refused early, with the estimate, when :func:`estimate_memory` exceeds it.
+
+    >>> from tumcheck.boundary import rectangle
+    >>> space = TriangleSpace((2, 2, 1), 2)
+    >>> model = build_model(space, rectangle(space, 2, 2, conormal="up"))
+    >>> model.n_rows, model.n_cols, model.fixed.size
+    (672, 1840, 8)
+    >>> build_model(space, rectangle(space, 2, 2), max_memory=0.01)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    tumcheck.errors.InputError: refusing to build: estimated 672 rows x 1840 columns, ... above --max-memory 0.01 GB
     """
     from tumcheck.boundary import rhs_b, rhs_d
     from tumcheck.energy import area_weights, objective
@@ -525,6 +535,16 @@ def check_integrality(
 
     See the module docstring for the three checks.  ``max_exact`` bounds the
     size of the fractional support handled by the exact elimination.
+
+    >>> from tumcheck.boundary import rectangle
+    >>> space = TriangleSpace((2, 2, 1), 2)
+    >>> model = build_model(space, rectangle(space, 2, 2, conormal="inward"))
+    >>> x = solve_lp(model).x
+    >>> check_integrality(model, x).integral
+    True
+    >>> halved = check_integrality(model, np.where(x > 0.5, 0.5, 0.0))  # not the vertex of its support
+    >>> halved.integral, halved.vertex_proved, halved.feasible
+    (False, False, False)
     """
     x = np.asarray(x, dtype=np.float64)
     if x.shape != (model.n_cols,):
@@ -586,6 +606,12 @@ def check_integrality(
         report.message = f"exact recomputation puts {model.col_label(j)} at {values[j]}, outside its bounds"
         return report
     report.max_deviation = float(max(abs(float(v) - x[j]) for j, v in values.items()))
+    if report.max_deviation > max(10 * tol, 1e-5):
+        report.message = (
+            f"the exact solution on the fractional support is {report.max_deviation:.3g} away from x: "
+            "x is not the vertex of its support"
+        )
+        return report
     strictly = {j: v for j, v in values.items() if lower[j] < v < upper[j]}
     report.exact_values = strictly
     report.fractional = [(j, float(x[j]), model.col_label(j)) for j in strictly]
@@ -846,6 +872,12 @@ def solve_ilp(
     """Solve the ILP (8) with HiGHS's branch and cut; ``mip_gap=0`` asks for proven optimality.
 
     ``result.mip`` holds the final relative gap, the dual bound and the node count.
+
+    >>> from tumcheck.boundary import rectangle
+    >>> space = TriangleSpace((2, 2, 1), 2)
+    >>> result = solve_ilp(build_model(space, rectangle(space, 2, 2, conormal="up")))
+    >>> result.status, result.objective, result.integrality.integral, result.mip["gap"]
+    ('optimal', 18.0, True, 0.0)
     """
     import highspy
 
@@ -940,6 +972,12 @@ def integrality_gap(
     """Solve the ILP to proven optimality (``mip_gap=0``) and compare it with the LP relaxation.
 
     Returns the :class:`GapReport` and the ILP :class:`SolveResult`.
+
+    >>> from tumcheck.boundary import rectangle
+    >>> space = TriangleSpace((2, 2, 1), 2)
+    >>> report, ilp = integrality_gap(build_model(space, rectangle(space, 2, 2, conormal="up")))
+    >>> report.lp_objective, report.ilp_objective, report.absolute, report.proven
+    (18.0, 18.0, 0.0, True)
     """
     if lp is None:
         lp = solve_lp(model, progress=progress)
@@ -1032,6 +1070,15 @@ def exact_duals(model: Model, basis: tuple[np.ndarray, np.ndarray], cost: Sequen
     ``basis`` holds HiGHS's column and row status codes.  A basic column ``j``
     has zero reduced cost, ``A[:, j].y = cost[j]``; a basic row (its slack is
     basic) has ``y_i = 0``.  Raises ``ValueError`` if the basis matrix is singular.
+
+    >>> from tumcheck.boundary import rectangle
+    >>> space = TriangleSpace((2, 2, 1), 2)
+    >>> model = build_model(space, rectangle(space, 2, 2, conormal="up"))
+    >>> result = solve_lp(model, keep_basis=True)
+    >>> y = exact_duals(model, result.basis, [Fraction(c) for c in model.cost])
+    >>> A, basic = model.matrix.matrix.toarray(), np.flatnonzero(result.basis[0] == BASIS_BASIC)
+    >>> all(Fraction(model.cost[j]) == sum(int(A[i, j]) * y[i] for i in np.flatnonzero(A[:, j])) for j in basic)
+    True
     """
     col_status, row_status = basis
     basic_cols = np.flatnonzero(col_status == BASIS_BASIC)

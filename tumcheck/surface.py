@@ -160,6 +160,14 @@ def write_mesh(mesh: SurfaceMesh, path: str | Path) -> Path:
     """Write the faces as OBJ or PLY (by suffix) with meshio, and ``<path>.values.json`` beside it.
 
     The JSON sidecar lists, per face, its oriented id, label, value and exact value.
+
+    >>> import tempfile, meshio
+    >>> space = TriangleSpace((1, 1, 0), 2)
+    >>> mesh = SurfaceMesh.from_faces(space, [0, 2], values=[1.0, 0.5])
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     back = meshio.read(write_mesh(mesh, Path(folder) / "m.ply"))
+    >>> back.points.shape, back.cells_dict["triangle"].shape
+    ((4, 3), (2, 3))
     """
     import meshio
 
@@ -185,6 +193,12 @@ def render_png(mesh: SurfaceMesh, path: str | Path, *, title: str | None = None,
     """Draw the faces in 3D (matplotlib, Agg), coloured by value; fractional faces outlined in red.
 
     The prescribed boundary curve, when known, is drawn in black.
+
+    >>> import tempfile
+    >>> mesh = SurfaceMesh.from_faces(TriangleSpace((1, 1, 0), 2), [0, 2], values=[1.0, 0.5])
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     render_png(mesh, Path(folder) / "m.png").read_bytes()[:4]
+    b'\x89PNG'
     """
     import matplotlib
 
@@ -413,6 +427,12 @@ def self_intersections(space: TriangleSpace, faces: Sequence[int], *, chunk: int
     Vectorized integer filters (bounding boxes, separating planes) discard
     most pairs; the rest get the exact test.  The same triangle taken with
     both orientations counts as an intersection.
+
+    >>> space = TriangleSpace((1, 1, 0), 2)
+    >>> self_intersections(space, [0, 1, 6])  # triangle 0, its reverse 1, triangle 6 across an edge
+    [(0, 1)]
+    >>> self_intersections(space, [0, 2])  # two halves of the square folded onto each other
+    [(0, 1)]
     """
     faces = np.asarray(faces, dtype=np.int64)
     n = faces.size
