@@ -29,11 +29,12 @@ import resource
 import sys
 import time
 
+# Rungs in increasing column count (1.8, 3.3, 5.1, 5.3, 6.3, 9.9, 14.2, 19.3 million).
 LADDER = [
     ((4, 4, 2), 9, "rect:4x4"),
     ((5, 5, 2), 9, "rect:4x4"),
-    ((4, 4, 4), 9, "rect:4x4"),
     ((6, 6, 2), 9, "rect:4x4"),
+    ((4, 4, 4), 9, "rect:4x4"),
     ((5, 5, 3), 9, "rect:4x4"),
     ((6, 6, 3), 9, "rect:4x4"),
     ((7, 7, 3), 9, "rect:4x4"),
@@ -180,6 +181,7 @@ def ladder(conormal: str, time_limit: float, memory_gb: float) -> None:
 
     print(f"ladder: HiGHS dual simplex, {time_limit:g} s per instance (build included), {memory_gb:g} GB")
     largest = None
+    failures = 0
     for shape, max_edge_sq, boundary in LADDER:
         estimate = estimate_memory(TriangleSpace(shape, max_edge_sq))
         head = f"shape {shape}, max_edge_sq {max_edge_sq}, {boundary}: estimate {estimate}"
@@ -195,8 +197,15 @@ def ladder(conormal: str, time_limit: float, memory_gb: float) -> None:
             print(f"{head}: {r['status']} after {wall:.0f} s")
             break
         print(f"{head}\n  {_line(r)}")
-        if r["status"] != "optimal" or r["peak_gb"] > memory_gb:
+        if r["peak_gb"] > memory_gb:
             break
+        if r["status"] != "optimal":
+            # Difficulty is not monotone in size: go on, but stop after two misses in a row.
+            failures += 1
+            if failures == 2:
+                break
+            continue
+        failures = 0
         largest = (shape, max_edge_sq, boundary, r)
     if largest:
         shape, max_edge_sq, boundary, r = largest
