@@ -150,7 +150,7 @@ def test_cube_minimality_confirmed_by_exhaustive_search(matrix, k, drop):
     assert row["exhaustive"]["confirms"], row["exhaustive"]
 
 
-@pytest.mark.heavy
+@pytest.mark.slow  # 10-20 minutes each on 2 cores: beyond CI's budget, run with -m slow
 @pytest.mark.parametrize("drop", [False, True])
 def test_cube_3_minimality_confirmed_by_exhaustive_search(drop):
     row = minimal_violator("D", (1, 1, 1), 3, drop, confirm=True)
