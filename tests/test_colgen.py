@@ -248,3 +248,23 @@ def test_benchmark_instance_matches_highs():
     assert abs(mine.objective - full.objective) <= 1e-9 * full.objective
     assert mine.integrality.integral == full.integrality.integral
     assert mine.details["final_pricing"]["priced_quadrangles"] == 1802544
+
+
+# ------------------------------------------------------------------- CLI
+def test_cli_solve_method_colgen_agrees_with_highs(capsys):
+    from tumcheck.cli import main
+
+    argv = ["solve", "--shape", "2", "2", "1", "--max-edge-sq", "3", "--boundary", "rect:1x1+1+1", "--conormal", "up"]
+    objectives = {}
+    for method in ("highs", "colgen"):
+        assert main(argv + ["--method", method, "--quiet"]) == 0
+        out = capsys.readouterr().out
+        line = next(x for x in out.splitlines() if x.startswith("objective:"))
+        objectives[method] = float(line.split()[1])
+        assert "integral:" in out
+    assert "final pricing (full) over the whole dictionary" in out
+    assert objectives["colgen"] == pytest.approx(objectives["highs"], rel=1e-9)
+    assert main(argv + ["--method", "colgen", "--ilp", "--quiet"]) == 0
+    assert "proven optimal" in capsys.readouterr().out
+    assert main(argv + ["--method", "colgen", "--lp-method", "ipm"]) == 2
+    assert "dual simplex only" in capsys.readouterr().err

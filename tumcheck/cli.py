@@ -492,13 +492,17 @@ def _run_solve(args) -> int:
 
     space = TriangleSpace(tuple(args.shape), args.max_edge_sq)
     estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
-    print(f"{space}: expected {estimate}")
-    check_memory(estimate, args.max_memory)
+    if args.method == "colgen":
+        print(f"{space}: the full model would need {estimate}; column generation builds only its region")
+    else:
+        print(f"{space}: expected {estimate}")
+        check_memory(estimate, args.max_memory)
     boundary = hunt_boundary(space, args.boundary, args.conormal)
     print(boundary)
     progress = args.progress or (not args.quiet and estimate.n_cols > _AUTO_PROGRESS_COLUMNS)
     energy = "area" if args.formulation == "B" else args.energy
-    result = solve(
+    solver = _solve_colgen if args.method == "colgen" else solve
+    result = solver(
         space,
         boundary,
         energy,
@@ -620,6 +624,37 @@ def _run_reproduce_all(args) -> int:
 
 
 _REPRODUCE_TARGETS.append(_add_reproduce_all)
+
+
+# ------------------------------------------------------- solve --method colgen
+def _solve_colgen(space, boundary, energy, *, ilp, method, formulation, lp_method, gap, max_memory, **kwargs):
+    """``tumcheck solve --method colgen``: the LP by row/column generation, the ILP by its fixing-and-cuts pipeline."""
+    from tumcheck.colgen import solve_colgen, solve_ilp_colgen
+    from tumcheck.errors import InputError
+    from tumcheck.solve import GapReport
+
+    if formulation != "D" or lp_method != "simplex":
+        raise InputError("--method colgen solves the D formulation (eqs. 8-10) with the dual simplex only")
+    lp = None if ilp else solve_colgen(space, boundary, energy, **kwargs)
+    if lp is not None and not (gap and lp.status == "optimal" and not lp.integrality.integral):
+        return lp
+    integer = solve_ilp_colgen(space, boundary, energy, **kwargs)
+    details = integer.details
+    integer.gap = GapReport(
+        details.get("lp_objective"),
+        integer.objective,
+        "optimal" if details.get("lp_objective") is not None else integer.status,
+        integer.status,
+        integer.timings.get("lp", integer.timings.get("total", 0.0)),
+        integer.timings.get("total", 0.0),
+        len(lp.integrality.fractional) if lp is not None else 0,
+        integer.mip["nodes"] if integer.mip else None,
+        integer.status == "optimal" and bool(integer.integrality and integer.integrality.integral),
+    )
+    if lp is None:
+        return integer
+    lp.gap = integer.gap
+    return lp
 
 
 # ------------------------------------------------------------------- main
