@@ -29,7 +29,8 @@ import resource
 import sys
 import time
 
-# Rungs in increasing column count (1.8, 3.3, 5.1, 5.3, 6.3, 9.9, 14.2, 19.3 million).
+# Rungs in increasing column count (1.8, 3.3, 5.1, 5.3, 6.3, 9.9, 14.2, 19.3, 22.1, 25.2 million); the
+# last is above 16 GB by tumcheck's estimate and is refused there.
 LADDER = [
     ((4, 4, 2), 9, "rect:4x4"),
     ((5, 5, 2), 9, "rect:4x4"),
@@ -39,6 +40,8 @@ LADDER = [
     ((6, 6, 3), 9, "rect:4x4"),
     ((7, 7, 3), 9, "rect:4x4"),
     ((8, 8, 3), 9, "rect:4x4"),
+    ((9, 8, 3), 9, "rect:4x4"),
+    ((9, 9, 3), 9, "rect:4x4"),
 ]
 
 

@@ -228,10 +228,11 @@ class MemoryEstimate:
         return f"{self.n_rows} rows x {self.n_cols} columns, nnz {self.nnz}: about {self.gigabytes:.2f} GB"
 
 
-# Measured on this code (peak RSS of build + HiGHS dual simplex, bench/bench_solve.py):
-# about 560 bytes per column and 1 kB per row beyond the interpreter's ~150 MB.
+# Fitted to the peak RSS of build + HiGHS dual simplex (bench/bench_solve.py --ladder): 1.03 GB at
+# 1.8 M columns, 3.39 GB at 5.3 M, 5.17 GB at 9.9 M, 8.90 GB at 14.2 M, 12.06 GB at 19.3 M; the
+# estimate is 4-30 % above these.
 _BYTES_BASE = 150e6
-_BYTES_PER_COLUMN = 560.0
+_BYTES_PER_COLUMN = 600.0
 _BYTES_PER_ROW = 1000.0
 _MIP_FACTOR = 3.0
 
