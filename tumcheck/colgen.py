@@ -53,6 +53,20 @@ the edges whose flags all have ``y >= 0`` are certified by the bound
 ``d_q >= (least weight) + min y_plus + min y_minus`` instead of being enumerated
 (the Willmore and area weights are ``>= 0``).
 
+Growth and limits
+-----------------
+The frontier cost ignores what lies behind the outside triangle, and a flat
+continuation costs nothing: a surface can leak into a flat sheet for free
+until the sheet reaches the walls of the box.  So the region covers the
+surface's neighbourhood *and* the flat sheets leaving it; it grows with the
+box (not with ``max_edge_sq`` as fast as the dictionary does).  Measured on
+the 4 x 4 square with conormal ``up`` (``bench/bench_colgen.py``): region
+3080 triangles in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million
+quadrangles), 20 thousand at ``max_edge_sq`` 36, but 67 thousand and more
+than 475 s in ``(4, 4, 4)`` at 36.  With the area energy alone (all
+quadrangle costs 0) every frontier column is free and the whole dictionary
+is generated.
+
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of
 the full polytope where the other columns are 0, hence a vertex of the full
@@ -831,7 +845,8 @@ class _RelaxedMaster:
     # ------------------------------------------------------------- solve
     def solve(self, time_limit: float | None) -> tuple[str, str]:
         if time_limit is not None:
-            self.highs.setOptionValue("time_limit", float(max(time_limit, 0.0)))
+            # HiGHS compares its limit with the run time accumulated over all runs of this instance.
+            self.highs.setOptionValue("time_limit", float(self.highs.getRunTime() + max(time_limit, 0.0)))
         self.highs.run()
         self.simplex_iterations += int(self.highs.getInfo().simplex_iteration_count)
         status = self.highs.getModelStatus()

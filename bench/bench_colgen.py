@@ -1,0 +1,264 @@
+"""Benchmark: the LP relaxation (9) by row/column generation against CLP and HiGHS on the full model, in one run.
+
+Each solver runs in its own fresh process (peak resident memory ``ru_maxrss``
+is its own), from the same ``TriangleSpace`` parameters and boundary spec:
+
+* **colgen** -- :func:`tumcheck.colgen.solve_colgen`: everything from the
+  (lazy) triangle space to the checked answer, including the final pricing
+  round over every quadrangle (``--final-pricing``, default ``full``);
+* **CLP** -- CLP's dual simplex (cylp) on the full D, the paper's solver;
+* **HiGHS** -- HiGHS's dual simplex on the full D (:func:`tumcheck.solve.solve_lp`).
+
+The peers' numbers are split into build (D and weights), load and solve; the
+ratios are printed against both the peer's solve alone (conservative) and
+its build + load + solve (end to end).  Optima must agree to 1e-9 relative.
+
+``--ladder`` climbs richer and larger spaces (per-solver timeout
+``--timeout`` seconds; a peer that runs out gives a lower bound on the
+ratio).  ``--ilp`` compares the ILP pipeline (reduced-cost fixing, root
+{0, 1/2}-cuts, branch and cut) with HiGHS's branch and cut on the full model
+for the certified fractional instances in ``proofs/``.  ``--beyond-memory``
+solves one space whose full D does not fit in this machine's memory.
+
+Usage::
+
+    python bench/bench_colgen.py                   # the 1.8 M column instance: colgen vs CLP vs HiGHS
+    python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
+    python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_solve import in_fresh_process, run_clp, run_highs  # noqa: E402
+
+DEFAULT = ((4, 4, 2), 9, "rect:4x4", "up")
+LADDER = [
+    ((4, 4, 2), 12, "rect:4x4", "up"),
+    ((4, 4, 2), 16, "rect:4x4", "up"),
+    ((4, 4, 2), 24, "rect:4x4", "up"),
+    ((5, 5, 2), 9, "rect:4x4", "up"),
+    ((6, 6, 2), 9, "rect:4x4", "up"),
+]
+# The flat optimum keeps the region small; with conormal "up" the region of a box this tall grows too
+# large (see the module docstring of tumcheck.colgen and the report).
+BEYOND_MEMORY = ((4, 4, 16), 36, "rect:4x4", "inward", "willmore+area")
+PROOFS = Path(__file__).resolve().parent.parent / "proofs"
+
+
+def _peak_gb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e9
+
+
+def run_colgen(
+    shape, max_edge_sq, boundary, conormal, final_pricing="full", time_limit=None, energy="willmore"
+) -> dict:
+    from tumcheck.boundary import parse_boundary
+    from tumcheck.colgen import full_d_bytes, solve_colgen
+    from tumcheck.lattice import TriangleSpace
+
+    start = time.perf_counter()
+    space = TriangleSpace(tuple(shape), max_edge_sq)
+    result = solve_colgen(
+        space, parse_boundary(space, boundary, conormal), energy, final_pricing=final_pricing, time_limit=time_limit
+    )
+    total = time.perf_counter() - start
+    details = result.details
+    final = details["final_pricing"] or {}
+    sizes = full_d_bytes(space)
+    return {
+        "solver": "colgen",
+        "n_rows": 3 * space.n_oriented,
+        "n_cols": space.n_oriented + details["dictionary_quadrangles"],
+        "build": result.timings.get("setup", 0.0),
+        "load": 0.0,
+        "solve": total - result.timings.get("setup", 0.0),
+        "total": total,
+        "status": result.status,
+        "objective": result.objective,
+        "iterations": details["simplex_iterations"],
+        "integral": bool(result.integrality and result.integrality.integral),
+        "check": result.integrality.message if result.integrality else result.message,
+        "peak_gb": _peak_gb(),
+        "rounds": details["rounds"],
+        "region": details["region_triangles"],
+        "generated": details["generated_quadrangles"],
+        "min_reduced_cost": final.get("min_reduced_cost"),
+        "lagrangian_bound": final.get("lagrangian_bound"),
+        "final_pricing_s": final.get("seconds"),
+        "full_d": sizes,
+        "timings": result.timings,
+    }
+
+
+def _total(r: dict) -> float:
+    return r.get("total", r["build"] + r["load"] + r["solve"])
+
+
+def _line(r: dict) -> str:
+    if "solver" not in r:
+        return f"{'':<8} {r['status']}"
+    objective = "-" if r.get("objective") is None else f"{r['objective']:.12g}"
+    return (
+        f"{r['solver']:<17} {r['n_cols']:>10} cols  build {r['build']:6.2f} s  load {r['load']:5.2f} s  "
+        f"solve {r['solve']:7.2f} s  total {_total(r):7.2f} s  peak {r['peak_gb']:5.2f} GB  {r['status']}  "
+        f"objective {objective}"
+    )
+
+
+def compare(
+    shape, max_edge_sq, boundary, conormal, *, timeout=None, final_pricing="full", peers=True, energy="willmore"
+) -> dict:
+    print(f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}")
+    colgen = in_fresh_process(
+        run_colgen, shape, max_edge_sq, boundary, conormal, final_pricing, None, energy, timeout=timeout
+    )
+    print(_line(colgen))
+    if "solver" in colgen:
+        print(
+            f"  colgen: {colgen['rounds']} rounds, region {colgen['region']} triangles, {colgen['generated']} "
+            f"quadrangles generated; final pricing ({final_pricing}) {colgen['final_pricing_s']:.3f} s, "
+            f"min reduced cost {colgen['min_reduced_cost']:.3g}, Lagrangian bound {colgen['lagrangian_bound']:.12g}"
+        )
+    row = {"instance": [list(shape), max_edge_sq, boundary, conormal], "colgen": colgen}
+    if not peers:
+        return row
+    for name, function, extra in (("clp", run_clp, ()), ("highs", run_highs, ("simplex", timeout))):
+        wait = None if timeout is None else timeout + 60
+        r = in_fresh_process(function, shape, max_edge_sq, boundary, conormal, *extra, timeout=wait)
+        row[name] = r
+        print(_line(r))
+    ok = [row[n] for n in ("clp", "highs") if row[n].get("status") == "optimal"]
+    if colgen.get("status") == "optimal" and ok:
+        ref = ok[0]["objective"]
+        same = all(abs(r["objective"] - colgen["objective"]) <= 1e-9 * max(1.0, abs(ref)) for r in ok)
+        fastest_solve = min(r["solve"] for r in ok)
+        fastest_total = min(_total(r) for r in ok)
+        row.update(
+            same_optimum=same,
+            ratio_solve=fastest_solve / colgen["total"],
+            ratio_total=fastest_total / colgen["total"],
+        )
+        print(
+            f"same optimum (1e-9): {same};  faster peer / colgen: solve alone {row['ratio_solve']:.1f}x, "
+            f"build + load + solve {row['ratio_total']:.1f}x"
+        )
+        for n in ("clp", "highs"):
+            r = row[n]
+            if r.get("status") == "optimal":
+                print(
+                    f"  {n}: solve / colgen {r['solve'] / colgen['total']:.1f}x, total / colgen "
+                    f"{_total(r) / colgen['total']:.1f}x, peak memory {r['peak_gb'] / colgen['peak_gb']:.1f}x"
+                )
+    elif colgen.get("status") == "optimal":
+        print(f"no peer finished within {timeout} s: ratio > {timeout / colgen['total']:.1f}x")
+        row.update(ratio_solve=None, ratio_lower_bound=timeout / colgen["total"] if timeout else None)
+    return row
+
+
+def ilp_comparison() -> list[dict]:
+    """The ILP pipeline against HiGHS branch and cut on the full model, for the certified fractional instances."""
+    from tumcheck.colgen import solve_ilp_colgen
+    from tumcheck.fig5 import hunt_model
+    from tumcheck.solve import solve_ilp
+
+    rows = []
+    print("\nILP (8) on the certified fractional instances: colgen pipeline vs HiGHS branch and cut on the full model")
+    for path in sorted(PROOFS.glob("fractional-*.json")):
+        spec = json.loads(path.read_text())["spec"]
+        model, numerators, denominator = hunt_model(spec)
+        start = time.perf_counter()
+        mine = solve_ilp_colgen(model.space, model.boundary, cost=numerators / denominator)
+        t_mine = time.perf_counter() - start
+        start = time.perf_counter()
+        full = solve_ilp(model)
+        t_full = time.perf_counter() - start
+        d = mine.details
+        row = {
+            "instance": path.name,
+            "lp": d["lp_objective"],
+            "root_bound": d["root_bound"],
+            "ilp": mine.objective,
+            "ilp_highs": full.objective,
+            "gap_closed": d["gap_closed"],
+            "cuts": d["cuts"],
+            "kept_quadrangles": d["kept_quadrangles"],
+            "dictionary_quadrangles": d["dictionary_quadrangles"],
+            "seconds": t_mine,
+            "seconds_highs": t_full,
+        }
+        rows.append(row)
+        closed = "-" if d["gap_closed"] is None else f"{100 * d['gap_closed']:.1f} %"
+        print(
+            f"{path.name:<42} LP {d['lp_objective']:.7f}  root+cuts {d['root_bound']:.7f}  ILP {mine.objective:.7f} "
+            f"(HiGHS {full.objective:.7f})  gap closed by {d['cuts']} cuts: {closed}  kept {d['kept_quadrangles']} of "
+            f"{d['dictionary_quadrangles']} quadrangles  time {t_mine:.2f} s vs {t_full:.2f} s "
+            f"({t_full / t_mine:.1f}x)"
+        )
+    return rows
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
+    parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
+    parser.add_argument("--beyond-memory", action="store_true", help="only the space whose full D exceeds memory")
+    parser.add_argument("--final-pricing", choices=["full", "bound"], default="full")
+    parser.add_argument("--timeout", type=float, default=600.0, help="seconds per solver and instance")
+    parser.add_argument("--json", help="write all numbers here")
+    args = parser.parse_args(argv)
+    report: dict = {}
+    if args.beyond_memory:
+        from tumcheck.colgen import full_d_bytes
+        from tumcheck.lattice import TriangleSpace
+
+        shape, m, boundary, conormal, energy = BEYOND_MEMORY
+        sizes = full_d_bytes(TriangleSpace(shape, m))
+        print(
+            f"space {shape}, max_edge_sq {m}: {sizes['quadrangles']} quadrangles; the full D would take "
+            f"{sizes['csc_int64'] / 1e9:.1f} GB as scipy CSC (int64 indices, {sizes['nnz']} nonzeros > 2^31), "
+            f"{sizes['csc_compact'] / 1e9:.1f} GB in the most compact CSC (int32 rows), plus "
+            f"{sizes['quadrangle_arrays'] / 1e9:.1f} GB of quadrangle arrays to generate it"
+        )
+        report["beyond_memory"] = compare(
+            shape,
+            m,
+            boundary,
+            conormal,
+            timeout=args.timeout,
+            final_pricing=args.final_pricing,
+            peers=False,
+            energy=energy,
+        )
+    else:
+        report["default"] = compare(*DEFAULT, timeout=args.timeout, final_pricing=args.final_pricing)
+        if args.ladder:
+            report["ladder"] = [
+                compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in LADDER
+            ]
+            print("\nladder (faster peer / colgen, solve alone):")
+            for row in [report["default"]] + report["ladder"]:
+                ratio = row.get("ratio_solve")
+                shown = f"{ratio:.1f}x" if ratio else f"> {row.get('ratio_lower_bound') or 0:.1f}x (peers timed out)"
+                colgen = row["colgen"]
+                print(
+                    f"  {row['instance']}: {colgen.get('n_cols')} columns, "
+                    f"colgen {colgen.get('total', 0):.2f} s, {shown}"
+                )
+        if args.ilp:
+            report["ilp"] = ilp_comparison()
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=1, default=str))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
