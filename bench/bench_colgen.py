@@ -58,6 +58,27 @@ def _peak_gb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e9
 
 
+def _cpu_seconds() -> float:
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def with_cpu(function, *args) -> dict:
+    """Run ``function(*args)`` (in the child process) and add its CPU seconds, all threads, as ``cpu``.
+
+    On a shared machine the CPU time is the steadier measure; wall times are reported too.
+    """
+    import importlib
+
+    for name in ("highspy", "cylp.cy", "tumcheck.boundary", "tumcheck.energy", "tumcheck.solve", "tumcheck.colgen"):
+        importlib.import_module(name)  # imports are not part of anyone's time
+    start = _cpu_seconds()
+    row = function(*args)
+    if isinstance(row, dict):
+        row["cpu"] = _cpu_seconds() - start
+    return row
+
+
 def run_colgen(
     shape, max_edge_sq, boundary, conormal, final_pricing="full", time_limit=None, energy="willmore"
 ) -> dict:
@@ -109,7 +130,8 @@ def _line(r: dict) -> str:
     objective = "-" if r.get("objective") is None else f"{r['objective']:.12g}"
     return (
         f"{r['solver']:<17} {r['n_cols']:>10} cols  build {r['build']:6.2f} s  load {r['load']:5.2f} s  "
-        f"solve {r['solve']:7.2f} s  total {_total(r):7.2f} s  peak {r['peak_gb']:5.2f} GB  {r['status']}  "
+        f"solve {r['solve']:7.2f} s  total {_total(r):7.2f} s  cpu {r.get('cpu', 0):7.2f} s  "
+        f"peak {r['peak_gb']:5.2f} GB  {r['status']}  "
         f"objective {objective}"
     )
 
@@ -119,7 +141,7 @@ def compare(
 ) -> dict:
     print(f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}")
     colgen = in_fresh_process(
-        run_colgen, shape, max_edge_sq, boundary, conormal, final_pricing, None, energy, timeout=timeout
+        with_cpu, run_colgen, shape, max_edge_sq, boundary, conormal, final_pricing, None, energy, timeout=timeout
     )
     print(_line(colgen))
     if "solver" in colgen:
@@ -133,7 +155,7 @@ def compare(
         return row
     for name, function, extra in (("clp", run_clp, ()), ("highs", run_highs, ("simplex", timeout))):
         wait = None if timeout is None else timeout + 60
-        r = in_fresh_process(function, shape, max_edge_sq, boundary, conormal, *extra, timeout=wait)
+        r = in_fresh_process(with_cpu, function, shape, max_edge_sq, boundary, conormal, *extra, timeout=wait)
         row[name] = r
         print(_line(r))
     ok = [row[n] for n in ("clp", "highs") if row[n].get("status") == "optimal"]
@@ -142,14 +164,16 @@ def compare(
         same = all(abs(r["objective"] - colgen["objective"]) <= 1e-9 * max(1.0, abs(ref)) for r in ok)
         fastest_solve = min(r["solve"] for r in ok)
         fastest_total = min(_total(r) for r in ok)
+        fastest_cpu = min(r["cpu"] for r in ok)
         row.update(
             same_optimum=same,
             ratio_solve=fastest_solve / colgen["total"],
             ratio_total=fastest_total / colgen["total"],
+            ratio_cpu=fastest_cpu / colgen["cpu"],
         )
         print(
-            f"same optimum (1e-9): {same};  faster peer / colgen: solve alone {row['ratio_solve']:.1f}x, "
-            f"build + load + solve {row['ratio_total']:.1f}x"
+            f"same optimum (1e-9): {same};  faster peer / colgen (wall): solve alone {row['ratio_solve']:.1f}x, "
+            f"build + load + solve {row['ratio_total']:.1f}x;  CPU, everything: {row['ratio_cpu']:.1f}x"
         )
         for n in ("clp", "highs"):
             r = row[n]
@@ -158,7 +182,7 @@ def compare(
                     f"  {n}: solve / colgen {r['solve'] / colgen['total']:.1f}x, total / colgen "
                     f"{_total(r) / colgen['total']:.1f}x, peak memory {r['peak_gb'] / colgen['peak_gb']:.1f}x"
                 )
-    elif colgen.get("status") == "optimal":
+    elif colgen.get("status") == "optimal" and timeout:
         print(f"no peer finished within {timeout} s: ratio > {timeout / colgen['total']:.1f}x")
         row.update(ratio_solve=None, ratio_lower_bound=timeout / colgen["total"] if timeout else None)
     return row
@@ -244,10 +268,14 @@ def main(argv=None) -> int:
             report["ladder"] = [
                 compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in LADDER
             ]
-            print("\nladder (faster peer / colgen, solve alone):")
+            print("\nladder (faster peer / colgen: wall, peer's solve alone | CPU, everything):")
             for row in [report["default"]] + report["ladder"]:
                 ratio = row.get("ratio_solve")
-                shown = f"{ratio:.1f}x" if ratio else f"> {row.get('ratio_lower_bound') or 0:.1f}x (peers timed out)"
+                shown = (
+                    f"{ratio:.1f}x | {row['ratio_cpu']:.1f}x"
+                    if ratio
+                    else f"> {row.get('ratio_lower_bound') or 0:.1f}x (peers timed out)"
+                )
                 colgen = row["colgen"]
                 print(
                     f"  {row['instance']}: {colgen.get('n_cols')} columns, "

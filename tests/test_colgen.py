@@ -268,3 +268,21 @@ def test_cli_solve_method_colgen_agrees_with_highs(capsys):
     assert "proven optimal" in capsys.readouterr().out
     assert main(argv + ["--method", "colgen", "--lp-method", "ipm"]) == 2
     assert "dual simplex only" in capsys.readouterr().err
+
+
+def test_negative_costs_far_away_are_found_by_the_final_pricing_round():
+    # Costs below 0 break the relaxation argument (outside columns are no longer >= 0); the final pricing
+    # round over the whole dictionary must find them and the answer must still be the full LP's.
+    space = TriangleSpace((3, 2, 2), 3)
+    boundary = parse_boundary(space, "rect:1x1", "up")
+    model = build_model(space, boundary)
+    cost = model.cost.copy()
+    rng = np.random.default_rng(3)
+    far = space.n_oriented + rng.choice(space.quadrangles().size, size=40, replace=False)
+    cost[far] = -0.25
+    full = solve_lp(model.with_cost(cost))
+    mine = solve_colgen(space, boundary, cost=cost)
+    assert full.status == mine.status == "optimal"
+    assert abs(mine.objective - full.objective) <= 1e-9 * max(1.0, abs(full.objective))
+    assert mine.details["final_pricing"]["min_reduced_cost"] >= -1e-9
+    assert mine.details["pricing_rounds"] >= 2  # the first dictionary-wide pass found the negative columns

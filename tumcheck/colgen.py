@@ -421,6 +421,8 @@ class QuadrangleCosts:
         vector = (points[edges[:, 1]] - points[edges[:, 0]]).astype(float)
         self._edge_length = scale * np.sqrt(np.einsum("ij,ij->i", vector, vector))
         self._face_area = 0.5 * scale**2 * np.sqrt(fans.face_cross_sq.astype(float))
+        self._face_cross_float = fans.face_cross.astype(np.float64)
+        self._face_cross_sq_float = fans.face_cross_sq.astype(np.float64)
 
     def fan_costs(self, fan: FanBlock) -> np.ndarray:
         """Costs of the quadrangles of a :class:`FanBlock`, shape ``(E, k, k)``; ``inf`` for pairs left out."""
@@ -435,12 +437,15 @@ class QuadrangleCosts:
                 cost = np.where(self._kept_ids[index] == ids, self._explicit[index], np.inf)
             return cost
         if self._willmore or fans.drop_flat_folds:
-            cross_p, cross_m = fans.face_cross[fan.plus], fans.face_cross[fan.minus]
-            dot = np.einsum("eic,ejc->eij", cross_p, cross_m)
-            norms_sq = fans.face_cross_sq[fan.plus][:, :, None] * fans.face_cross_sq[fan.minus][:, None, :]
+            # Integer normals in float64: their products and sums stay below 2**53, so they are exact and the
+            # weights equal those of tumcheck.energy bit for bit; the batched matmul is what makes it fast.
+            cross = self._face_cross_float
+            dot = np.matmul(cross[fan.plus], cross[fan.minus].transpose(0, 2, 1))
+            square = self._face_cross_sq_float
+            norms_sq = square[fan.plus][:, :, None] * square[fan.minus][:, None, :]
         if self._willmore:
-            norms = np.sqrt(norms_sq.astype(float))
-            cos_half_sq = np.clip((norms - dot.astype(float)) / (2.0 * norms), 0.0, 1.0)
+            norms = np.sqrt(norms_sq)
+            cos_half_sq = np.clip((norms - dot) / (2.0 * norms), 0.0, 1.0)
             area_sum = self._face_area[fan.plus][:, :, None] + self._face_area[fan.minus][:, None, :]
             cost = 3.0 * (self._edge_length[fan.edges] ** 2)[:, None, None] / area_sum * cos_half_sq
         else:
@@ -938,7 +943,8 @@ def solve_colgen(
     vertex check as the HiGHS path; ``details`` holds ``rounds``,
     ``region_triangles``, ``generated_quadrangles``, ``dictionary_quadrangles``,
     ``quadrangle_ids`` (canonical ids of the model's quadrangles),
-    ``final_pricing`` (:meth:`PricingRound.as_dict`: minimum reduced cost,
+    ``pricing_rounds`` (dictionary-wide pricing passes; more than one when one
+    found negative columns, e.g. for costs below 0), ``final_pricing`` (:meth:`PricingRound.as_dict`: minimum reduced cost,
     Lagrangian bound) and ``duals`` (row duals, 0 outside the region).
     """
     if boundary.space != space:
@@ -965,7 +971,7 @@ def solve_colgen(
         from tqdm import tqdm
 
         bar = tqdm(desc="row/column generation", unit="round")
-    status, message, rounds, final = "error", "", 0, None
+    status, message, rounds, final, pricing_rounds = "error", "", 0, None, 0
     solve_time = grow_time = price_time = 0.0
     try:
         while rounds < max_rounds:
@@ -1015,6 +1021,7 @@ def solve_colgen(
                 master=master.in_region,
             )
             price_time += final.seconds
+            pricing_rounds += 1
             if final.negative_quadrangles.size or final.negative_triangles.size:
                 master.add_columns_priced(final.negative_quadrangles, final.negative_triangles)
                 continue
@@ -1045,6 +1052,7 @@ def solve_colgen(
         "quadrangle_ids": ids,
         "simplex_iterations": master.simplex_iterations,
         "final_pricing": final.as_dict() if final is not None else None,
+        "pricing_rounds": pricing_rounds,
         "flat_depth": flat_depth,
     }
     empty = np.zeros(0, dtype=np.int64)
