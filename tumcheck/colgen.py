@@ -944,8 +944,9 @@ def solve_colgen(
     ``region_triangles``, ``generated_quadrangles``, ``dictionary_quadrangles``,
     ``quadrangle_ids`` (canonical ids of the model's quadrangles),
     ``pricing_rounds`` (dictionary-wide pricing passes; more than one when one
-    found negative columns, e.g. for costs below 0), ``final_pricing`` (:meth:`PricingRound.as_dict`: minimum reduced cost,
-    Lagrangian bound) and ``duals`` (row duals, 0 outside the region).
+    found negative columns, e.g. for costs below 0), ``final_pricing``
+    (:meth:`PricingRound.as_dict`: minimum reduced cost, Lagrangian bound) and
+    ``duals`` (row duals, 0 outside the region).
     """
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
