@@ -28,8 +28,9 @@ the quadrangles from ``f`` to outside triangles).  Its dual satisfies
 ``y_f >= -m_f``, so with ``y = 0`` on the rows outside ``R`` every quadrangle
 leaving ``R`` has reduced cost ``w_q + y_f >= m_f + y_f >= 0``.  A frontier
 column with ``x > 0`` says where the surface leaves ``R``: the cheapest outside
-triangle behind it joins ``R`` (with the triangles reached from it by flat
-continuations, weight 0, up to ``flat_depth`` steps), and the master is solved
+triangles behind it (``partners_per_leak`` of them) join ``R``, with the
+triangles reached from them by flat continuations (weight 0, up to
+``flat_depth`` steps), and the master is solved
 again by HiGHS's dual simplex from the previous basis (new columns are added
 with ``addCols``, rows with ``addRows``; a frontier column whose cost changes
 is closed by its bounds and replaced).  Big-M artificial columns were tried
@@ -58,14 +59,15 @@ Growth and limits
 The frontier cost ignores what lies behind the outside triangle, and a flat
 continuation costs nothing: a surface can leak into a flat sheet for free
 until the sheet reaches the walls of the box.  So the region covers the
-surface's neighbourhood *and* the flat sheets leaving it; it grows with the
-box (not with ``max_edge_sq`` as fast as the dictionary does).  Measured on
-the 4 x 4 square with conormal ``up`` (``bench/bench_colgen.py``): region
-3080 triangles in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million
-quadrangles), 20 thousand at ``max_edge_sq`` 36, but 67 thousand and more
-than 475 s in ``(4, 4, 4)`` at 36.  With the area energy alone (all
-quadrangle costs 0) every frontier column is free and the whole dictionary
-is generated.
+surface's neighbourhood *and* the flat sheets leaving it: it grows slowly
+with ``max_edge_sq`` (the dictionary grows with ``k_e**2``) but quickly with
+the box.  ``bench/bench_colgen.py`` measures both ladders; on the 4 x 4
+square with conormal ``up`` the region is a few thousand triangles in
+``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million quadrangles) and about 20
+thousand at ``max_edge_sq`` 24, but in a ``(6, 6, 2)`` box it is as large at
+``max_edge_sq`` 9, and there HiGHS on the full model is as fast.  With the
+area energy alone (all quadrangle costs 0) every frontier column is free and
+the whole dictionary is generated.
 
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of
@@ -648,11 +650,20 @@ class _Grow:
 class _RelaxedMaster:
     """The master problem of the module docstring, held in one HiGHS instance."""
 
-    def __init__(self, fans: EdgeFans, costs: QuadrangleCosts, rhs: np.ndarray, fixed: np.ndarray, flat_depth: int):
+    def __init__(
+        self,
+        fans: EdgeFans,
+        costs: QuadrangleCosts,
+        rhs: np.ndarray,
+        fixed: np.ndarray,
+        flat_depth: int,
+        partners_per_leak: int = 2,
+    ):
         import highspy
 
         self.fans, self.costs, self.rhs, self.fixed = fans, costs, rhs, fixed
         self.flat_depth = int(flat_depth)
+        self.partners_per_leak = max(1, min(int(partners_per_leak), 8))
         space = fans.space
         self.highs = highspy.Highs()
         for option, value in (
@@ -839,8 +850,15 @@ class _RelaxedMaster:
         return n
 
     def grow(self, rows: np.ndarray) -> int:
-        """The surface leaves the region at ``rows``: bring in the triangles behind their frontier columns."""
-        return self.add_triangles(self.frontier_tri.data[rows])
+        """The surface leaves the region at ``rows``: bring in the cheapest outside triangles behind them.
+
+        The ``partners_per_leak`` cheapest (the frontier column's own and the next ones) join, which
+        saves rounds: each HiGHS re-solve costs about 10 ms even when nothing changes.
+        """
+        pointer = self.candidate_pointer.data[rows]
+        picks = [self.candidates.data[rows, np.minimum(pointer + i, 7)] for i in range(self.partners_per_leak)]
+        triangles = np.concatenate(picks)
+        return self.add_triangles(triangles[triangles >= 0])
 
     def add_columns_priced(self, quadrangle_ids: np.ndarray, triangles: np.ndarray) -> int:
         """Bring in columns that a final pricing round found negative."""
@@ -929,6 +947,7 @@ def solve_colgen(
     pricing_tolerance: float = 1e-9,
     final_pricing: Literal["full", "bound"] = "full",
     flat_depth: int = 6,
+    partners_per_leak: int = 2,
     max_rounds: int = 100_000,
     block_pairs: int = _DEFAULT_BLOCK_PAIRS,
     fans: EdgeFans | None = None,
@@ -960,7 +979,7 @@ def solve_colgen(
     costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     rhs = rhs_d(boundary)
     fixed = boundary.fixed_triangles
-    master = _RelaxedMaster(fans, costs, rhs, fixed, flat_depth)
+    master = _RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak)
     master.add_triangles(fixed)
     timings["setup"] = time.perf_counter() - start
 
@@ -1055,6 +1074,7 @@ def solve_colgen(
         "final_pricing": final.as_dict() if final is not None else None,
         "pricing_rounds": pricing_rounds,
         "flat_depth": flat_depth,
+        "partners_per_leak": partners_per_leak,
     }
     empty = np.zeros(0, dtype=np.int64)
     result = ColumnGenerationResult(
