@@ -23,6 +23,7 @@ solves one space whose full D does not fit in this machine's memory.
 Usage::
 
     python bench/bench_colgen.py                   # the 1.8 M column instance: colgen vs CLP vs HiGHS
+    python bench/bench_colgen.py --repeats 5       # the same, best of 5 fresh runs per solver
     python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
     python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
 """
@@ -136,14 +137,43 @@ def _line(r: dict) -> str:
     )
 
 
+def best_of(repeats: int, run) -> dict:
+    """The fastest (by total wall time) of ``repeats`` runs of ``run()``, each in its own fresh process.
+
+    Wall times on this shared machine vary by tens of percent from run to run; the minimum is the
+    least disturbed run (as ``timeit`` reports).  ``repeats_total`` lists every run's total.
+    """
+    runs = [run() for _ in range(max(1, repeats))]
+    finished = [r for r in runs if "solver" in r]
+    if not finished:
+        return runs[0]
+    best = dict(min(finished, key=_total))
+    best["repeats_total"] = [round(_total(r), 4) for r in finished]
+    return best
+
+
 def compare(
-    shape, max_edge_sq, boundary, conormal, *, timeout=None, final_pricing="full", peers=True, energy="willmore"
+    shape,
+    max_edge_sq,
+    boundary,
+    conormal,
+    *,
+    timeout=None,
+    final_pricing="full",
+    peers=True,
+    energy="willmore",
+    repeats=1,
 ) -> dict:
     print(f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}")
-    colgen = in_fresh_process(
-        with_cpu, run_colgen, shape, max_edge_sq, boundary, conormal, final_pricing, None, energy, timeout=timeout
+    colgen = best_of(
+        repeats,
+        lambda: in_fresh_process(
+            with_cpu, run_colgen, shape, max_edge_sq, boundary, conormal, final_pricing, None, energy, timeout=timeout
+        ),
     )
     print(_line(colgen))
+    if repeats > 1 and "repeats_total" in colgen:
+        print(f"  best of {repeats}: totals {colgen['repeats_total']} s")
     if "solver" in colgen:
         print(
             f"  colgen: {colgen['rounds']} rounds, region {colgen['region']} triangles, {colgen['generated']} "
@@ -155,9 +185,16 @@ def compare(
         return row
     for name, function, extra in (("clp", run_clp, ()), ("highs", run_highs, ("simplex", timeout))):
         wait = None if timeout is None else timeout + 60
-        r = in_fresh_process(with_cpu, function, shape, max_edge_sq, boundary, conormal, *extra, timeout=wait)
+        r = best_of(
+            repeats,
+            lambda function=function, extra=extra, wait=wait: in_fresh_process(
+                with_cpu, function, shape, max_edge_sq, boundary, conormal, *extra, timeout=wait
+            ),
+        )
         row[name] = r
         print(_line(r))
+        if repeats > 1 and "repeats_total" in r:
+            print(f"  best of {repeats}: totals {r['repeats_total']} s")
     ok = [row[n] for n in ("clp", "highs") if row[n].get("status") == "optimal"]
     if colgen.get("status") == "optimal" and ok:
         ref = ok[0]["objective"]
@@ -238,6 +275,9 @@ def main(argv=None) -> int:
     parser.add_argument("--final-pricing", choices=["full", "bound"], default="full")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per solver and instance")
     parser.add_argument("--json", help="write all numbers here")
+    parser.add_argument(
+        "--repeats", type=int, default=1, help="runs per solver (default instance), each fresh; the fastest is kept"
+    )
     args = parser.parse_args(argv)
     report: dict = {}
     if args.beyond_memory:
@@ -263,7 +303,9 @@ def main(argv=None) -> int:
             energy=energy,
         )
     else:
-        report["default"] = compare(*DEFAULT, timeout=args.timeout, final_pricing=args.final_pricing)
+        report["default"] = compare(
+            *DEFAULT, timeout=args.timeout, final_pricing=args.final_pricing, repeats=args.repeats
+        )
         if args.ladder:
             report["ladder"] = [
                 compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in LADDER

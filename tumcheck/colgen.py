@@ -424,6 +424,7 @@ class QuadrangleCosts:
         self._edge_length = scale * np.sqrt(np.einsum("ij,ij->i", vector, vector))
         self._face_area = 0.5 * scale**2 * np.sqrt(fans.face_cross_sq.astype(float))
         self._face_cross_float = fans.face_cross.astype(np.float64)
+        self._face_cross_columns = tuple(np.ascontiguousarray(self._face_cross_float[:, i]) for i in range(3))
         self._face_cross_sq_float = fans.face_cross_sq.astype(np.float64)
 
     def fan_costs(self, fan: FanBlock) -> np.ndarray:
@@ -463,9 +464,12 @@ class QuadrangleCosts:
             return self._explicit[index]
         if not self._willmore:
             return np.zeros(pairs.size)
-        fans = self.fans
-        dot = np.einsum("ij,ij->i", fans.face_cross[pairs.plus], fans.face_cross[pairs.minus]).astype(float)
-        norms = np.sqrt((fans.face_cross_sq[pairs.plus] * fans.face_cross_sq[pairs.minus]).astype(float))
+        # The integer normals as three float64 columns: exact products and sums (below 2**53), and gathers
+        # from contiguous 1-D arrays are several times faster than from rows of an int64 (n, 3) array.
+        x, y, z = self._face_cross_columns
+        plus, minus = pairs.plus, pairs.minus
+        dot = x[plus] * x[minus] + y[plus] * y[minus] + z[plus] * z[minus]
+        norms = np.sqrt(self._face_cross_sq_float[pairs.plus] * self._face_cross_sq_float[pairs.minus])
         cos_half_sq = np.clip((norms - dot) / (2.0 * norms), 0.0, 1.0)
         area_sum = self._face_area[pairs.plus] + self._face_area[pairs.minus]
         return 3.0 * self._edge_length[pairs.edge] ** 2 / area_sum * cos_half_sq
@@ -742,7 +746,11 @@ class _RelaxedMaster:
         """Store the 8 cheapest partners outside the region of each row (``pairs.source`` indexes ``rows``)."""
         outside = ~self.in_region[partner]
         source, partner, cost = pairs.source[outside], partner[outside], cost[outside]
-        order = np.lexsort((cost, source))
+        # By source, then cost (ties in any fixed order): a quicksort on cost, then a stable sort on source,
+        # a radix sort when it fits in 16 bits; three times faster than lexsort here.
+        order = np.argsort(cost)
+        narrow = source[order].astype(np.uint16) if len(rows) <= np.iinfo(np.uint16).max else source[order]
+        order = order[np.argsort(narrow, kind="stable")]
         source, partner, cost = source[order], partner[order], cost[order]
         rank = np.arange(len(source)) - np.searchsorted(source, source)
         keep = rank < 8
@@ -782,9 +790,9 @@ class _RelaxedMaster:
         if not len(batch):
             return 0
         levels, blocks = [], []
-        member = np.zeros(0, dtype=np.int64)
+        is_member = np.zeros(len(self.in_region), dtype=bool)
         for depth in range(self.flat_depth + 1):
-            member = np.union1d(member, batch)
+            is_member[batch] = True
             flags = (3 * batch[:, None] + np.arange(3)).ravel()
             pairs = fans.partners(flags)
             cost = self.costs.pair_costs(pairs)
@@ -794,11 +802,11 @@ class _RelaxedMaster:
             blocks.append((pairs, partner, cost))
             if depth == self.flat_depth:
                 break
-            flat = partner[(cost <= 0.0) & ~self.in_region[partner]]
-            batch = np.setdiff1d(np.unique(flat), member)
+            flat = partner[(cost <= 0.0) & ~self.in_region[partner] & ~is_member[partner]]
+            batch = np.unique(flat)
             if not len(batch):
                 break
-        new_tri = member
+        new_tri = np.flatnonzero(is_member)
         # Rows and triangle columns of the whole batch.
         self.in_region[new_tri] = True
         new_flags = (3 * new_tri[:, None] + np.arange(3)).ravel()
