@@ -338,3 +338,24 @@ def test_colgen_method_dispatch():
     pytest.importorskip("tumcheck.colgen")
     generated = solve(space, boundary, method="colgen")
     assert generated.model.space is space and generated.model.formulation == "D"
+
+
+def test_no_highs_banner_on_stdout():
+    """HiGHS prints its banner on stdout at the first Highs(); tumcheck's solves keep stdout to their own output."""
+    import subprocess
+    import sys
+
+    script = (
+        "from tumcheck.lattice import TriangleSpace\n"
+        "from tumcheck.boundary import rectangle\n"
+        "from tumcheck.solve import build_model, solve_lp\n"
+        "space = TriangleSpace((1, 1, 1), 2)\n"
+        "result = solve_lp(build_model(space, rectangle(space, 1, 1, conormal='up')))\n"
+        "print(result.status)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    assert done.stdout == "optimal\n"
+    bare = subprocess.run(
+        [sys.executable, "-c", "import highspy; highspy.Highs()"], capture_output=True, text=True, check=True
+    )
+    assert "HiGHS" in bare.stdout  # what the silencing removes: the check above could fail

@@ -61,11 +61,18 @@ continuation costs nothing: a surface can leak into a flat sheet for free
 until the sheet reaches the walls of the box.  So the region covers the
 surface's neighbourhood *and* the flat sheets leaving it: it grows slowly
 with ``max_edge_sq`` (the dictionary grows with ``k_e**2``) but quickly with
-the box.  ``bench/bench_colgen.py`` measures both ladders; on the 4 x 4
-square with conormal ``up`` the region is a few thousand triangles in
-``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million quadrangles) and about 20
-thousand at ``max_edge_sq`` 24, but in a ``(6, 6, 2)`` box it is as large at
-``max_edge_sq`` 9, and there HiGHS on the full model is as fast.  With the
+the box.  In dual terms: the proof sets ``y = 0`` outside the region, so a
+border flag with a flat partner outside needs ``y_f >= 0``, while the flags
+along the surface carry duals of both signs; a negative ``y_a`` forces
+``y_b >= -y_a`` on its flat partners (``d_q = y_a + y_b >= 0``), and unused
+triangles (``y_1 + y_2 + y_3 <= c_T``) pass the demand on across flat sheets
+until quadrangles of positive weight absorb it.
+``bench/bench_colgen.py --ladder`` measures both ladders; on the 4 x 4 square
+with conormal ``up`` the region is 3,855 triangles in ``(4, 4, 2)`` at
+``max_edge_sq`` 9 (1.8 million quadrangles) and 15,164 at ``max_edge_sq`` 24
+(12.6 million), where the full model's simplex is 22 times slower; but in a
+``(6, 6, 2)`` box at ``max_edge_sq`` 9 it is 18,577 triangles, and HiGHS on
+the full model is only 1.5 times slower.  With the
 area energy alone (all quadrangle costs 0) every frontier column is free and
 the whole dictionary is generated.
 
@@ -98,7 +105,15 @@ import scipy.sparse as sp
 from tumcheck.errors import InputError
 from tumcheck.lattice import Quadrangles, TriangleSpace
 from tumcheck.matrices import LabelledMatrix
-from tumcheck.solve import DEFAULT_TOLERANCE, Model, SolveResult, check_integrality, model_from_matrix
+from tumcheck.solve import (
+    DEFAULT_TOLERANCE,
+    Model,
+    SolveResult,
+    check_integrality,
+    load_model,
+    model_from_matrix,
+    new_highs,
+)
 
 __all__ = [
     "ColumnGenerationResult",
@@ -663,15 +678,12 @@ class _RelaxedMaster:
         flat_depth: int,
         partners_per_leak: int = 2,
     ):
-        import highspy
-
         self.fans, self.costs, self.rhs, self.fixed = fans, costs, rhs, fixed
         self.flat_depth = int(flat_depth)
         self.partners_per_leak = max(1, min(int(partners_per_leak), 8))
         space = fans.space
-        self.highs = highspy.Highs()
+        self.highs = new_highs()
         for option, value in (
-            ("output_flag", False),
             ("presolve", "off"),
             ("solver", "simplex"),
             ("simplex_strategy", 1),
@@ -1236,24 +1248,8 @@ def _highs_for(model: Model, cuts: list[ParityCut], *, integer: bool, time_limit
     """A HiGHS instance with ``model`` plus ``cuts`` as rows (``>= rhs``)."""
     import highspy
 
-    highs = highspy.Highs()
-    highs.setOptionValue("output_flag", False)
-    if time_limit is not None:
-        highs.setOptionValue("time_limit", float(max(time_limit, 0.0)))
-    A = model.matrix.matrix
-    rhs = model.rhs.astype(np.float64)
-    empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
-    highs.addRows(model.n_rows, rhs, rhs, 0, empty_i, empty_i, empty_f)
-    highs.addCols(
-        model.n_cols,
-        model.cost,
-        model.lower,
-        model.upper,
-        int(A.nnz),
-        A.indptr[:-1].astype(np.int32),
-        A.indices.astype(np.int32),
-        A.data.astype(np.float64),
-    )
+    highs = new_highs(False, time_limit)
+    load_model(highs, model)
     _add_cut_rows(highs, cuts)
     if integer:
         highs.changeColsIntegrality(

@@ -54,6 +54,7 @@ triangles J are the two halves themselves, so the LP is forced and flat.
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -690,17 +691,60 @@ class SolveResult:
         return "\n".join(lines)
 
 
-def _highs(progress: bool, time_limit: float | None):
+_HIGHS_BANNER_SILENCED = False
+
+
+def new_highs(output: bool = False, time_limit: float | None = None):
+    """A ``highspy.Highs`` with ``output_flag = output`` and an optional time limit in seconds.
+
+    HiGHS writes its version banner on stdout (from C, whatever ``output_flag``
+    says) when the first instance of a process is created; that one is created
+    with file descriptor 1 pointed at the null device, so that the CLI's output
+    and piped results stay clean (whatever another thread writes to stdout in
+    that millisecond is lost too).  Later instances print nothing.
+    """
+    global _HIGHS_BANNER_SILENCED
     import highspy
 
-    highs = highspy.Highs()
-    highs.setOptionValue("output_flag", bool(progress))
+    if _HIGHS_BANNER_SILENCED:
+        highs = highspy.Highs()
+    else:
+        highs = _silently(highspy.Highs)
+        _HIGHS_BANNER_SILENCED = True
+    highs.setOptionValue("output_flag", bool(output))
     if time_limit is not None:
         highs.setOptionValue("time_limit", float(max(time_limit, 0.0)))
     return highs
 
 
-def _load(highs, model: Model) -> None:
+def _silently(make):
+    """``make()`` with the process's stdout (fd 1, C buffers flushed) sent to the null device."""
+    import ctypes
+    import os
+
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no fd 1 at all: nothing to protect
+        return make()
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        try:
+            return make()
+        finally:
+            ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
+
+
+def _highs(progress: bool, time_limit: float | None):
+    return new_highs(progress, time_limit)
+
+
+def load_model(highs, model: Model) -> None:
     """Pass the CSC matrix, bounds and costs to HiGHS as numpy arrays (no per-column Python work)."""
     A = model.matrix.matrix
     rhs = model.rhs.astype(np.float64)
@@ -838,7 +882,7 @@ def solve_lp(
     timings: dict[str, float] = {}
     highs = _highs(progress, time_limit)
     start = time.perf_counter()
-    _load(highs, model)
+    load_model(highs, model)
     timings["pass"] = time.perf_counter() - start
     highs.setOptionValue("presolve", "on" if presolve else "off")
     if method == "simplex":
@@ -885,7 +929,7 @@ def solve_ilp(
     timings: dict[str, float] = {}
     highs = _highs(progress, time_limit)
     start = time.perf_counter()
-    _load(highs, model)
+    load_model(highs, model)
     highs.changeColsIntegrality(
         model.n_cols,
         np.arange(model.n_cols, dtype=np.int32),
