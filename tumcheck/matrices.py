@@ -35,7 +35,9 @@ in rows ``(T, e)`` and ``(S, e)``).
 from __future__ import annotations
 
 import json
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Literal
 
@@ -43,9 +45,17 @@ import numpy as np
 import scipy.io
 import scipy.sparse as sp
 
+from tumcheck.errors import InputError
 from tumcheck.lattice import Quadrangles, TriangleSpace
 
-__all__ = ["LabelledMatrix", "constraint_matrix_b", "constraint_matrix_d", "build_matrix"]
+__all__ = [
+    "LabelledMatrix",
+    "constraint_matrix_b",
+    "constraint_matrix_d",
+    "build_matrix",
+    "SubDictionary",
+    "subdictionary_d",
+]
 
 
 @dataclass
@@ -220,3 +230,100 @@ def build_matrix(
     if matrix == "B":
         return constraint_matrix_b(space, doubled=doubled)
     raise ValueError(f"unknown matrix {matrix!r}: expected 'B' or 'D'")
+
+
+# ------------------------------------------------------------ sub-dictionaries
+@dataclass
+class SubDictionary:
+    """The matrix D of a sub-dictionary: a set of oriented triangles of a :class:`TriangleSpace`.
+
+    The dictionary of the paper (Section 2.1) is any collection of oriented
+    triangles; D of a sub-dictionary ``O`` has the rows ``(T, e)`` for ``T`` in
+    ``O``, the triangle columns of ``O``, and the quadrangle columns ``{T, S}``
+    with both ``T`` and ``S`` in ``O`` (eq. 8).  A quadrangle is determined by
+    its two triangles alone, so this is exactly the submatrix of the space's D
+    on those rows and columns: ``rows`` and ``cols`` are indices into
+    ``constraint_matrix_d(space, drop_flat_folds)``, and every certificate
+    found here is a certificate for the whole space as well.
+
+    >>> from tumcheck.lattice import TriangleSpace
+    >>> sub = subdictionary_d(TriangleSpace((1, 1, 0), 2), [0, 1, 2])
+    >>> sub.matrix.shape, sub.rows.tolist()[:4], sub.cols.tolist()
+    ((9, 7), [0, 1, 2, 3], [0, 1, 2, 8, 10, 12, 20])
+    """
+
+    space: TriangleSpace
+    oriented: np.ndarray
+    drop_flat_folds: bool = False
+
+    @cached_property
+    def quadrangle_index(self) -> np.ndarray:
+        """Indices into ``space.quadrangles(drop_flat_folds)`` of the quadrangles inside the sub-dictionary."""
+        quads = self.space.quadrangles(drop_flat_folds=self.drop_flat_folds)
+        member = self.member
+        return np.flatnonzero(member[quads.plus] & member[quads.minus])
+
+    @cached_property
+    def member(self) -> np.ndarray:
+        """Boolean mask over all oriented triangles of the space."""
+        mask = np.zeros(self.space.n_oriented, dtype=bool)
+        mask[self.oriented] = True
+        return mask
+
+    @cached_property
+    def rows(self) -> np.ndarray:
+        """Flag ids ``3 T + k`` (rows of the space's D), sorted."""
+        return (3 * self.oriented[:, None] + np.arange(3)).ravel()
+
+    @cached_property
+    def cols(self) -> np.ndarray:
+        """Column ids of the space's D: the triangles, then ``n_oriented + quadrangle index``."""
+        return np.concatenate([self.oriented, self.space.n_oriented + self.quadrangle_index])
+
+    @property
+    def n_quadrangles(self) -> int:
+        return int(self.quadrangle_index.size)
+
+    @cached_property
+    def matrix(self) -> sp.csc_array:
+        """D restricted to the sub-dictionary, ``int8``, shape ``(3 |O|, |O| + #quadrangles)``."""
+        quads = self.space.quadrangles(drop_flat_folds=self.drop_flat_folds).take(self.quadrangle_index)
+        n_tri = self.oriented.size
+        local = np.searchsorted(self.rows, np.stack([quads.plus_flag, quads.minus_flag], axis=1))
+        indices = np.concatenate([np.arange(3 * n_tri), np.sort(local, axis=1).ravel()])
+        data = np.concatenate([np.ones(3 * n_tri, np.int8), -np.ones(2 * quads.size, np.int8)])
+        indptr = np.concatenate([np.arange(0, 3 * n_tri, 3), 3 * n_tri + 2 * np.arange(quads.size + 1)])
+        return sp.csc_array((data, indices, indptr), shape=(3 * n_tri, n_tri + quads.size))
+
+    @cached_property
+    def full(self) -> LabelledMatrix:
+        """The whole space's D (built on first use)."""
+        return constraint_matrix_d(self.space, drop_flat_folds=self.drop_flat_folds)
+
+    def row_label(self, row: int) -> str:
+        return self.space.describe_flag(int(self.rows[row]))
+
+    def col_label(self, col: int) -> str:
+        return self.full.col_label(int(self.cols[col]))
+
+    def to_full(self, rows: Sequence[int], cols: Sequence[int]) -> tuple[list[int], list[int]]:
+        """Map local row and column indices to indices of the space's D."""
+        return [int(self.rows[i]) for i in rows], [int(self.cols[j]) for j in cols]
+
+
+def subdictionary_d(
+    space: TriangleSpace, oriented: Iterable[int] | None = None, drop_flat_folds: bool = False
+) -> SubDictionary:
+    """D of the sub-dictionary ``oriented`` of ``space`` (all of it if ``None``); see :class:`SubDictionary`.
+
+    Raises :class:`~tumcheck.errors.InputError` naming an id that is not an
+    oriented triangle of the space.
+    """
+    if oriented is None:
+        ids = np.arange(space.n_oriented, dtype=np.int64)
+    else:
+        ids = np.unique(np.asarray(list(oriented), dtype=np.int64))
+        bad = ids[(ids < 0) | (ids >= space.n_oriented)]
+        if bad.size:
+            raise InputError(f"oriented triangle id {int(bad[0])} is not in {space} (ids 0..{space.n_oriented - 1})")
+    return SubDictionary(space, ids, bool(drop_flat_folds))

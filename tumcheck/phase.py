@@ -109,7 +109,8 @@ def phase_cell(spec: dict) -> dict:
     method, the violator size, the proof or certificate, CMR's answer and the
     times.
     """
-    from tumcheck.theorem1 import b_hole_search, certificate_of, odd_hole_search
+    from tumcheck.theorem1 import certificate_of
+    from tumcheck.walks import b_hole_search, odd_hole_search
 
     try:
         shape = tuple(int(n) for n in spec["shape"])

@@ -10,7 +10,7 @@ falsify it, and turn the shrunk example into a certificate that
 
 * :func:`triangle_spaces` -- small :class:`~tumcheck.lattice.TriangleSpace` s;
 * :func:`subdictionaries` -- subsets of a space's oriented triangles, as
-  :class:`~tumcheck.theorem1.SubDictionary` (D restricted to them: their flags,
+  :class:`~tumcheck.matrices.SubDictionary` (D restricted to them: their flags,
   their triangle columns and the quadrangles between them);
   :func:`spaces_with_subdictionaries` draws the space too;
 * :func:`boundaries` -- rectangle boundaries with conormals inside a space;
@@ -60,7 +60,7 @@ oriented triangles whose D is not TU and shrinks it to 5 of them, the proven
 minimum (``proofs/theorem-1.md``, Proposition 6):
 
 >>> from tumcheck.lattice import TriangleSpace
->>> from tumcheck.theorem1 import odd_hole_search
+>>> from tumcheck.walks import odd_hole_search
 >>> space = TriangleSpace((1, 1, 0), 2)
 >>> sub = shrunk_counterexample(subdictionaries(space), lambda s: odd_hole_search(s).verdict == "TU", seed=0)
 >>> len(sub.oriented), certificate_for(sub)["submatrix"]["size"]
@@ -120,7 +120,7 @@ def subdictionaries(
     max_size: int | None = None,
     drop_flat_folds: bool | st.SearchStrategy[bool] = False,
 ):
-    """Sub-dictionaries of ``space``: sets of its oriented triangles, as :class:`~tumcheck.theorem1.SubDictionary`.
+    """Sub-dictionaries of ``space``: sets of its oriented triangles, as :class:`~tumcheck.matrices.SubDictionary`.
 
     Drawn as a list of distinct oriented ids, so hypothesis shrinks towards
     fewer triangles with smaller ids.  ``drop_flat_folds`` may be a strategy.
@@ -129,7 +129,7 @@ def subdictionaries(
     >>> find(subdictionaries(TriangleSpace((1, 1, 0), 2), min_size=2), lambda s: True).oriented.tolist()
     [0, 1]
     """
-    from tumcheck.theorem1 import subdictionary_d
+    from tumcheck.matrices import subdictionary_d
 
     n = space.n_oriented
     upper = n if max_size is None else min(max_size, n)
@@ -252,7 +252,7 @@ class _Falsified(AssertionError):
 def certificate_for(example: Any, *, verdict=None) -> dict:
     """A verified certificate (dict) that ``example`` is not TU.
 
-    ``example`` is a :class:`~tumcheck.theorem1.SubDictionary` (certified
+    ``example`` is a :class:`~tumcheck.matrices.SubDictionary` (certified
     against the whole space's D, with the sub-dictionary recorded in the
     search statistics), a :class:`~tumcheck.matrices.LabelledMatrix`, or any
     matrix (stored inline).  Without a ``verdict`` one is computed: the walk
@@ -261,7 +261,9 @@ def certificate_for(example: Any, *, verdict=None) -> dict:
     independent verifier rejects the certificate.
     """
     from tumcheck.certificate import certificate_dict, verify_certificate
-    from tumcheck.theorem1 import SubDictionary, certificate_of, odd_hole_search
+    from tumcheck.matrices import SubDictionary
+    from tumcheck.theorem1 import certificate_of
+    from tumcheck.walks import odd_hole_search
 
     if isinstance(example, SubDictionary):
         verdict = verdict or odd_hole_search(example)
