@@ -1342,6 +1342,52 @@ def _cut_loop(
     return x, log
 
 
+def _incumbent(lp, fans: EdgeFans, costs: QuadrangleCosts, boundary, remaining) -> tuple[float, str, list[dict]]:
+    """A feasible point of the ILP (8) and its value ``U``, for reduced-cost fixing.
+
+    HiGHS's branch and cut runs on the generated columns whose LP reduced cost
+    is at most ``tau`` (all triangle columns kept), ``tau`` doubling from
+    ``1e-3 max(1, |LP|)`` until that small ILP is feasible, and at last on all
+    generated columns.  Any feasible point of a restricted model, padded with
+    zeros, is feasible for (8) (the model has every row), so ``U`` is an upper
+    bound of (8) whatever ``tau`` gave it; the branch and cut on the kept
+    columns afterwards proves the optimum.
+    """
+    model, y = lp.model, lp.details["duals"]
+    n_tri = fans.space.n_oriented
+    reduced = model.cost - model.matrix.matrix.T @ y
+    quad_d = reduced[n_tri:]
+    ids = lp.details["quadrangle_ids"]
+    lagrangian = lp.details["final_pricing"]["lagrangian_bound"]
+    tries: list[dict] = []
+
+    def attempt(tau: float) -> tuple[float | None, bool]:
+        take = quad_d <= tau
+        everything = bool(take.all())
+        sub = model if everything else _restricted_model(fans, costs, boundary, ids[take], boundary.name)
+        mip = _highs_for(sub, [], integer=True, time_limit=remaining())
+        mip.run()
+        feasible = int(mip.getInfo().primal_solution_status) == 2
+        value = float(mip.getInfo().objective_function_value) if feasible else None
+        tries.append({"threshold": float(tau), "quadrangles": int(take.sum()), "value": value})
+        return value, everything
+
+    tau = 1e-3 * max(1.0, abs(lp.objective))
+    while True:
+        value, everything = attempt(tau)
+        if value is not None or everything:
+            break
+        tau *= 2.0
+    if value is None:
+        return np.inf, "none: the generated columns admit no integer point", tries
+    wider = value - lagrangian
+    if not everything and (quad_d <= wider).sum() > (quad_d <= tau).sum():
+        better, _ = attempt(wider)
+        value = min(value, better) if better is not None else value
+    last = tries[-1]
+    return value, f"branch and cut on the generated columns with d <= {last['threshold']:.3g}", tries
+
+
 def solve_ilp_colgen(
     space: TriangleSpace,
     boundary,
@@ -1361,8 +1407,8 @@ def solve_ilp_colgen(
     1. The LP relaxation by row and column generation gives the duals ``y``
        and the Lagrangian bound ``L = L(y)`` (a lower bound of (8)).  If its
        optimum is integral (exact check) it solves (8).
-    2. An incumbent: HiGHS's MIP on the generated columns, value ``U`` (a
-       feasible point of (8)).
+    2. An incumbent: HiGHS's MIP on the generated columns of small reduced
+       cost (:func:`_incumbent`), value ``U`` (a feasible point of (8)).
     3. **Reduced-cost fixing.**  For every binary ``x`` with ``D x = r'``,
        ``c.x = L + sum_j (d_j x_j - min(d_j l_j, d_j u_j))`` and every term is
        ``>= 0``; so ``x_j = 1`` for a column with ``d_j > U - L`` gives
@@ -1416,25 +1462,15 @@ def solve_ilp_colgen(
         lp.mip = {"gap": 0.0, "dual_bound": lp.objective, "nodes": 0}
         lp.message = f"optimal ILP: {lp.integrality.message}; " + lp.message
         return lp
-    # 2. incumbent: root cuts on the generated columns, then branch and cut there
+    # 2. incumbent: branch and cut on the generated columns of small reduced cost (any feasible point will do)
     t0 = time.perf_counter()
     rows_found: list[tuple[tuple[int, ...], bool]] = []
-    first_round = _cut_loop(lp.model, rows_found, cut_rounds if cuts else 0, tol, remaining())
-    x_cut, first_log = first_round
-    if x_cut is not None and check_integrality(lp.model, x_cut, tol=tol).integral:
-        upper, incumbent_from = float(lp.model.cost @ np.round(x_cut)), "root cuts on the generated columns"
-    else:
-        cut_list = [parity_cut(lp.model, r, np.zeros(lp.model.n_cols), hole=h) for r, h in rows_found]
-        mip = _highs_for(lp.model, cut_list, integer=True, time_limit=remaining())
-        mip.run()
-        has = int(mip.getInfo().primal_solution_status) == 2
-        upper = float(mip.getInfo().objective_function_value) if has else np.inf
-        incumbent_from = "branch and cut on the generated columns with their root cuts"
+    costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
+    upper, incumbent_from, tries = _incumbent(lp, fans, costs, boundary, remaining)
     timings["incumbent"] = time.perf_counter() - t0
-    details.update(incumbent=upper, incumbent_from=incumbent_from)
+    details.update(incumbent=upper, incumbent_from=incumbent_from, incumbent_tries=tries)
     # 3. reduced-cost fixing over the whole dictionary
     t0 = time.perf_counter()
-    costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     from tumcheck.boundary import rhs_d
 
     rhs = rhs_d(boundary)
@@ -1465,7 +1501,6 @@ def solve_ilp_colgen(
     found = [c for c in found if c.columns]
     timings["cuts"] = time.perf_counter() - t0
     details.update(
-        incumbent_cut_rounds=first_log,
         cut_rounds=rounds_log,
         root_bound=root,
         cuts=len(found),
