@@ -25,6 +25,7 @@ Usage::
     python bench/bench_colgen.py                   # the 1.8 M column instance: colgen vs CLP vs HiGHS
     python bench/bench_colgen.py --repeats 5       # the same, best of 5 fresh runs per solver
     python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
+    python bench/bench_colgen.py --scaled          # plus box and square growing together (about 8 minutes)
     python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
 """
 
@@ -48,6 +49,12 @@ LADDER = [
     ((4, 4, 2), 24, "rect:4x4", "up"),
     ((5, 5, 2), 9, "rect:4x4", "up"),
     ((6, 6, 2), 9, "rect:4x4", "up"),
+]
+# Box and boundary growing together: the square fills the box's footprint.
+SCALED = [
+    ((5, 5, 2), 9, "rect:5x5", "up"),
+    ((6, 6, 2), 9, "rect:6x6", "up"),
+    ((8, 8, 2), 9, "rect:8x8", "up"),
 ]
 # The flat optimum keeps the region small; with conormal "up" the region of a box this tall grows too
 # large (see the module docstring of tumcheck.colgen and the report).
@@ -270,6 +277,7 @@ def ilp_comparison() -> list[dict]:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
+    parser.add_argument("--scaled", action="store_true", help="also a ladder where box and square grow together")
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
     parser.add_argument("--beyond-memory", action="store_true", help="only the space whose full D exceeds memory")
     parser.add_argument("--final-pricing", choices=["full", "bound"], default="full")
@@ -318,6 +326,19 @@ def main(argv=None) -> int:
                     if ratio
                     else f"> {row.get('ratio_lower_bound') or 0:.1f}x (peers timed out)"
                 )
+                colgen = row["colgen"]
+                print(
+                    f"  {row['instance']}: {colgen.get('n_cols')} columns, "
+                    f"colgen {colgen.get('total', 0):.2f} s, {shown}"
+                )
+        if args.scaled:
+            report["scaled"] = [
+                compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in SCALED
+            ]
+            print("\nscaled ladder (faster peer / colgen: wall, peer's solve alone | CPU, everything):")
+            for row in report["scaled"]:
+                ratio = row.get("ratio_solve")
+                shown = f"{ratio:.1f}x | {row['ratio_cpu']:.1f}x" if ratio else "peers timed out"
                 colgen = row["colgen"]
                 print(
                     f"  {row['instance']}: {colgen.get('n_cols')} columns, "
