@@ -64,9 +64,12 @@ with ``max_edge_sq`` (the dictionary grows with ``k_e**2``) but quickly with
 the box.  In dual terms: the proof sets ``y = 0`` outside the region, so a
 border flag with a flat partner outside needs ``y_f >= 0``, while the flags
 along the surface carry duals of both signs; a negative ``y_a`` forces
-``y_b >= -y_a`` on its flat partners (``d_q = y_a + y_b >= 0``), and unused
-triangles (``y_1 + y_2 + y_3 <= c_T``) pass the demand on across flat sheets
-until quadrangles of positive weight absorb it.
+``y_b >= -y_a`` on its flat partners (``d_q = y_a + y_b >= 0``; ``>= -w_q``
+on nearly flat ones, which absorb only ``w_q``), and unused triangles
+(``y_1 + y_2 + y_3 <= c_T``) pass the demand on across flat and nearly flat
+sheets until enough weight has absorbed it.  In ``(6, 6, 2)`` with the square
+in a corner, the optimum uses 54 triangles, while the region holds 18,577:
+half of them outside the square's footprint, 54 % oblique.
 ``bench/bench_colgen.py --ladder`` measures both ladders; on the 4 x 4 square
 with conormal ``up`` the region is 3,855 triangles in ``(4, 4, 2)`` at
 ``max_edge_sq`` 9 (1.8 million quadrangles) and 15,164 at ``max_edge_sq`` 24
