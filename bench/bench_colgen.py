@@ -232,6 +232,20 @@ def compare(
     return row
 
 
+def print_ladder(title: str, rows: list[dict]) -> None:
+    """One summary line per rung: columns, colgen's time, the ratios (or a lower bound when the peers timed out)."""
+    print(f"\n{title} (faster peer / colgen: wall, peer's solve alone | CPU, everything):")
+    for row in rows:
+        ratio = row.get("ratio_solve")
+        shown = (
+            f"{ratio:.1f}x | {row['ratio_cpu']:.1f}x"
+            if ratio
+            else f"> {row.get('ratio_lower_bound') or 0:.1f}x (peers timed out)"
+        )
+        colgen = row["colgen"]
+        print(f"  {row['instance']}: {colgen.get('n_cols')} columns, colgen {colgen.get('total', 0):.2f} s, {shown}")
+
+
 def ilp_comparison() -> list[dict]:
     """The ILP pipeline against HiGHS branch and cut on the full model, for the certified fractional instances."""
     from tumcheck.colgen import solve_ilp_colgen
@@ -318,32 +332,12 @@ def main(argv=None) -> int:
             report["ladder"] = [
                 compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in LADDER
             ]
-            print("\nladder (faster peer / colgen: wall, peer's solve alone | CPU, everything):")
-            for row in [report["default"]] + report["ladder"]:
-                ratio = row.get("ratio_solve")
-                shown = (
-                    f"{ratio:.1f}x | {row['ratio_cpu']:.1f}x"
-                    if ratio
-                    else f"> {row.get('ratio_lower_bound') or 0:.1f}x (peers timed out)"
-                )
-                colgen = row["colgen"]
-                print(
-                    f"  {row['instance']}: {colgen.get('n_cols')} columns, "
-                    f"colgen {colgen.get('total', 0):.2f} s, {shown}"
-                )
+            print_ladder("ladder", [report["default"]] + report["ladder"])
         if args.scaled:
             report["scaled"] = [
                 compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in SCALED
             ]
-            print("\nscaled ladder (faster peer / colgen: wall, peer's solve alone | CPU, everything):")
-            for row in report["scaled"]:
-                ratio = row.get("ratio_solve")
-                shown = f"{ratio:.1f}x | {row['ratio_cpu']:.1f}x" if ratio else "peers timed out"
-                colgen = row["colgen"]
-                print(
-                    f"  {row['instance']}: {colgen.get('n_cols')} columns, "
-                    f"colgen {colgen.get('total', 0):.2f} s, {shown}"
-                )
+            print_ladder("scaled ladder", report["scaled"])
         if args.ilp:
             report["ilp"] = ilp_comparison()
     if args.json:

@@ -1303,33 +1303,29 @@ def _keep_supported(model_rhs: np.ndarray, fans: EdgeFans, quads: Quadrangles, f
 
 
 def _cut_loop(
-    model: Model, rows_found: list[tuple[tuple[int, ...], bool]], rounds: int, tol: float, time_limit: float | None
-) -> tuple[np.ndarray | None, list[dict]]:
-    """Solve the LP of ``model`` with the cuts of ``rows_found``, then separate up to ``rounds`` more rounds.
+    model: Model, rounds: int, tol: float, time_limit: float | None
+) -> tuple[np.ndarray | None, list[dict], list[tuple[tuple[int, ...], bool]]]:
+    """Solve the LP of ``model``, then separate up to ``rounds`` rounds of :func:`zero_half_cuts`.
 
-    New row sets are appended to ``rows_found``.  Returns the last LP point and
-    the bound after each round.
+    Returns the last LP point, the bound after each round and the row sets
+    (with their ``hole`` flags) of the cuts added.
     """
     start = time.perf_counter()
     highs = _highs_for(model, [], integer=False, time_limit=time_limit)
     highs.run()
     if highs.getModelStatus().name != "kOptimal":
-        return None, [{"round": 0, "bound": None, "cuts": 0}]
+        return None, [{"round": 0, "bound": None, "cuts": 0}], []
     x = np.asarray(highs.getSolution().col_value)
     log = [{"round": 0, "bound": float(highs.getInfo().objective_function_value), "cuts": 0}]
-    pending = [parity_cut(model, r, x, hole=h) for r, h in rows_found]
-    pending = [c for c in pending if c.columns]
-    for r in range(rounds + 1):
+    rows_found: list[tuple[tuple[int, ...], bool]] = []
+    for r in range(1, rounds + 1):
         if time_limit is not None and time.perf_counter() - start > time_limit:
             break
-        new = pending if r == 0 else zero_half_cuts(model, x, tol=tol)
-        if r == 0 and not new:
-            continue
+        new = zero_half_cuts(model, x, tol=tol)
         if not new:
             break
         _add_cut_rows(highs, new)
-        if r > 0:
-            rows_found.extend((c.rows, c.hole) for c in new)
+        rows_found.extend((c.rows, c.hole) for c in new)
         highs.run()
         if highs.getModelStatus().name != "kOptimal":
             break
@@ -1342,7 +1338,7 @@ def _cut_loop(
                 "holes": sum(c.hole for c in new),
             }
         )
-    return x, log
+    return x, log, rows_found
 
 
 def _incumbent(lp, fans: EdgeFans, costs: QuadrangleCosts, boundary, remaining) -> tuple[float, str, list[dict]]:
@@ -1467,7 +1463,6 @@ def solve_ilp_colgen(
         return lp
     # 2. incumbent: branch and cut on the generated columns of small reduced cost (any feasible point will do)
     t0 = time.perf_counter()
-    rows_found: list[tuple[tuple[int, ...], bool]] = []
     costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     upper, incumbent_from, tries = _incumbent(lp, fans, costs, boundary, remaining)
     timings["incumbent"] = time.perf_counter() - t0
@@ -1495,9 +1490,9 @@ def solve_ilp_colgen(
         dictionary_quadrangles=int(fans.n_quadrangles),
         fixed_to_zero=int(fans.n_quadrangles - len(kept_ids)),
     )
-    # 4. root cuts on the reduced ILP (row sets found so far first, then new rounds)
+    # 4. root cuts on the reduced ILP
     t0 = time.perf_counter()
-    x_root, rounds_log = _cut_loop(reduced, rows_found, cut_rounds if cuts else 0, tol, remaining())
+    x_root, rounds_log, rows_found = _cut_loop(reduced, cut_rounds if cuts else 0, tol, remaining())
     root = rounds_log[-1]["bound"]
     x_final = x_root if x_root is not None else np.zeros(reduced.n_cols)
     found = [parity_cut(reduced, r, x_final, hole=h) for r, h in rows_found]

@@ -740,10 +740,6 @@ def _silently(make):
         os.close(devnull)
 
 
-def _highs(progress: bool, time_limit: float | None):
-    return new_highs(progress, time_limit)
-
-
 def load_model(highs, model: Model) -> None:
     """Pass the CSC matrix, bounds and costs to HiGHS as numpy arrays (no per-column Python work)."""
     A = model.matrix.matrix
@@ -880,7 +876,7 @@ def solve_lp(
     if method not in ("simplex", "ipm"):
         raise InputError(f"unknown LP method {method!r}: expected 'simplex' or 'ipm'")
     timings: dict[str, float] = {}
-    highs = _highs(progress, time_limit)
+    highs = new_highs(progress, time_limit)
     start = time.perf_counter()
     load_model(highs, model)
     timings["pass"] = time.perf_counter() - start
@@ -927,7 +923,7 @@ def solve_ilp(
     import highspy
 
     timings: dict[str, float] = {}
-    highs = _highs(progress, time_limit)
+    highs = new_highs(progress, time_limit)
     start = time.perf_counter()
     load_model(highs, model)
     highs.changeColsIntegrality(
