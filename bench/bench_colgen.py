@@ -26,6 +26,7 @@ Usage::
     python bench/bench_colgen.py --repeats 5       # the same, best of 5 fresh runs per solver
     python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
     python bench/bench_colgen.py --scaled          # plus box and square growing together (about 8 minutes)
+    python bench/bench_colgen.py --box --flat-depth 0 --partners-per-leak 4   # the 4 x 4 square in larger boxes
     python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
 """
 
@@ -88,7 +89,15 @@ def with_cpu(function, *args) -> dict:
 
 
 def run_colgen(
-    shape, max_edge_sq, boundary, conormal, final_pricing="full", time_limit=None, energy="willmore"
+    shape,
+    max_edge_sq,
+    boundary,
+    conormal,
+    final_pricing="full",
+    time_limit=None,
+    energy="willmore",
+    flat_depth=6,
+    partners_per_leak=2,
 ) -> dict:
     from tumcheck.boundary import parse_boundary
     from tumcheck.colgen import full_d_bytes, solve_colgen
@@ -97,7 +106,13 @@ def run_colgen(
     start = time.perf_counter()
     space = TriangleSpace(tuple(shape), max_edge_sq)
     result = solve_colgen(
-        space, parse_boundary(space, boundary, conormal), energy, final_pricing=final_pricing, time_limit=time_limit
+        space,
+        parse_boundary(space, boundary, conormal),
+        energy,
+        final_pricing=final_pricing,
+        time_limit=time_limit,
+        flat_depth=flat_depth,
+        partners_per_leak=partners_per_leak,
     )
     total = time.perf_counter() - start
     details = result.details
@@ -170,12 +185,26 @@ def compare(
     peers=True,
     energy="willmore",
     repeats=1,
+    growth=(6, 2),
 ) -> dict:
-    print(f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}")
+    print(
+        f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}; "
+        f"colgen flat_depth {growth[0]}, partners_per_leak {growth[1]}"
+    )
     colgen = best_of(
         repeats,
         lambda: in_fresh_process(
-            with_cpu, run_colgen, shape, max_edge_sq, boundary, conormal, final_pricing, None, energy, timeout=timeout
+            with_cpu,
+            run_colgen,
+            shape,
+            max_edge_sq,
+            boundary,
+            conormal,
+            final_pricing,
+            None,
+            energy,
+            *growth,
+            timeout=timeout,
         ),
     )
     print(_line(colgen))
@@ -187,7 +216,7 @@ def compare(
             f"quadrangles generated; final pricing ({final_pricing}) {colgen['final_pricing_s']:.3f} s, "
             f"min reduced cost {colgen['min_reduced_cost']:.3g}, Lagrangian bound {colgen['lagrangian_bound']:.12g}"
         )
-    row = {"instance": [list(shape), max_edge_sq, boundary, conormal], "colgen": colgen}
+    row = {"instance": [list(shape), max_edge_sq, boundary, conormal], "growth": list(growth), "colgen": colgen}
     if not peers:
         return row
     for name, function, extra in (("clp", run_clp, ()), ("highs", run_highs, ("simplex", timeout))):
@@ -292,6 +321,11 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
     parser.add_argument("--scaled", action="store_true", help="also a ladder where box and square grow together")
+    parser.add_argument(
+        "--box", action="store_true", help="also the box rungs of the ladder alone (the 4 x 4 square in larger boxes)"
+    )
+    parser.add_argument("--flat-depth", type=int, default=6, help="colgen's flat continuation depth (default 6)")
+    parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
     parser.add_argument("--beyond-memory", action="store_true", help="only the space whose full D exceeds memory")
     parser.add_argument("--final-pricing", choices=["full", "bound"], default="full")
@@ -301,7 +335,8 @@ def main(argv=None) -> int:
         "--repeats", type=int, default=1, help="runs per solver (default instance), each fresh; the fastest is kept"
     )
     args = parser.parse_args(argv)
-    report: dict = {}
+    growth = (args.flat_depth, args.partners_per_leak)
+    report: dict = {"growth": list(growth)}
     if args.beyond_memory:
         from tumcheck.colgen import full_d_bytes
         from tumcheck.lattice import TriangleSpace
@@ -323,20 +358,19 @@ def main(argv=None) -> int:
             final_pricing=args.final_pricing,
             peers=False,
             energy=energy,
+            growth=growth,
         )
     else:
-        report["default"] = compare(
-            *DEFAULT, timeout=args.timeout, final_pricing=args.final_pricing, repeats=args.repeats
-        )
+        options = {"timeout": args.timeout, "final_pricing": args.final_pricing, "growth": growth}
+        report["default"] = compare(*DEFAULT, repeats=args.repeats, **options)
         if args.ladder:
-            report["ladder"] = [
-                compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in LADDER
-            ]
+            report["ladder"] = [compare(*rung, **options) for rung in LADDER]
             print_ladder("ladder", [report["default"]] + report["ladder"])
+        elif args.box:
+            report["box"] = [compare(*rung, **options) for rung in LADDER if rung[0] != DEFAULT[0]]
+            print_ladder("box ladder", [report["default"]] + report["box"])
         if args.scaled:
-            report["scaled"] = [
-                compare(*rung, timeout=args.timeout, final_pricing=args.final_pricing) for rung in SCALED
-            ]
+            report["scaled"] = [compare(*rung, **options) for rung in SCALED]
             print_ladder("scaled ladder", report["scaled"])
         if args.ilp:
             report["ilp"] = ilp_comparison()

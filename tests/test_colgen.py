@@ -184,6 +184,28 @@ def test_bad_input_and_limits():
         solve_colgen(space, rectangle(space, 2, 2, conormal="up"), final_pricing="partial")
     stopped = solve_colgen(space, rectangle(space, 2, 2, conormal="up"), time_limit=0.0)
     assert stopped.status == "time_limit" and stopped.objective is None
+    for bad in ({"flat_depth": -1}, {"flat_depth": 1.5}, {"flat_depth": True}):
+        with pytest.raises(InputError, match="flat_depth"):
+            solve_colgen(space, rectangle(space, 2, 2, conormal="up"), **bad)
+    for bad in ({"partners_per_leak": 0}, {"partners_per_leak": 9}):
+        with pytest.raises(InputError, match="partners_per_leak"):
+            solve_colgen(space, rectangle(space, 2, 2, conormal="up"), **bad)
+        with pytest.raises(InputError, match="partners_per_leak"):
+            solve_ilp_colgen(space, rectangle(space, 2, 2, conormal="up"), **bad)
+
+
+@pytest.mark.parametrize("flat_depth, partners_per_leak", [(0, 1), (0, 4), (1, 8), (12, 2)])
+def test_growth_parameters_change_the_path_not_the_optimum_or_its_proof(flat_depth, partners_per_leak):
+    space = TriangleSpace((3, 3, 2), 5)
+    boundary = parse_boundary(space, "rect:2x2", "up")
+    reference = solve_colgen(space, boundary)
+    mine = solve_colgen(space, boundary, flat_depth=flat_depth, partners_per_leak=partners_per_leak)
+    assert mine.status == "optimal"
+    assert abs(mine.objective - reference.objective) <= 1e-9 * max(1.0, abs(reference.objective))
+    assert mine.details["final_pricing"]["min_reduced_cost"] >= -1e-9
+    assert (mine.details["flat_depth"], mine.details["partners_per_leak"]) == (flat_depth, partners_per_leak)
+    if flat_depth == 0:  # no flat continuation: the region grows by the leaks' own partners only
+        assert mine.details["region_triangles"] < reference.details["region_triangles"]
 
 
 # ------------------------------------------------------------------- ILP
@@ -268,6 +290,14 @@ def test_cli_solve_method_colgen_agrees_with_highs(capsys):
     assert "proven optimal" in capsys.readouterr().out
     assert main(argv + ["--method", "colgen", "--lp-method", "ipm"]) == 2
     assert "dual simplex only" in capsys.readouterr().err
+    assert main(argv + ["--method", "colgen", "--flat-depth", "0", "--partners-per-leak", "4", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    line = next(x for x in out.splitlines() if x.startswith("objective:"))
+    assert float(line.split()[1]) == pytest.approx(objectives["highs"], rel=1e-9)
+    assert main(argv + ["--flat-depth", "0"]) == 2
+    assert "--flat-depth steers column generation" in capsys.readouterr().err
+    assert main(argv + ["--method", "colgen", "--partners-per-leak", "9"]) == 2
+    assert "--partners-per-leak 9: must be from 1 to 8" in capsys.readouterr().err
 
 
 def test_negative_costs_far_away_are_found_by_the_final_pricing_round():

@@ -470,6 +470,18 @@ def _add_solve(sub) -> None:
     p.add_argument(
         "--lp-method", choices=["simplex", "ipm"], default="simplex", help="dual simplex, or IPM + crossover"
     )
+    p.add_argument(
+        "--flat-depth",
+        type=int,
+        metavar="N",
+        help="colgen: flat continuation steps added at each leak (default 6; 0 in boxes much wider than the boundary)",
+    )
+    p.add_argument(
+        "--partners-per-leak",
+        type=int,
+        metavar="N",
+        help="colgen: cheapest outside triangles added at each leak, 1-8 (default 2; 4 with --flat-depth 0)",
+    )
     p.add_argument("--time-limit", type=float, help="seconds for the whole run (build + solves)")
     p.add_argument("--max-memory", type=float, metavar="GB", help="refuse before building if the estimate exceeds it")
     p.add_argument("--no-gap", action="store_true", help="do not solve the ILP when the LP optimum is fractional")
@@ -486,6 +498,7 @@ def _run_solve(args) -> int:
     import json
     from pathlib import Path
 
+    from tumcheck.errors import InputError
     from tumcheck.fig5 import hunt_boundary
     from tumcheck.lattice import TriangleSpace
     from tumcheck.solve import check_memory, estimate_memory, solve
@@ -501,6 +514,18 @@ def _run_solve(args) -> int:
     print(boundary)
     progress = args.progress or (not args.quiet and estimate.n_cols > _AUTO_PROGRESS_COLUMNS)
     energy = "area" if args.formulation == "B" else args.energy
+    growth = {
+        name: value
+        for name, value in (("flat_depth", args.flat_depth), ("partners_per_leak", args.partners_per_leak))
+        if value is not None
+    }
+    if growth and args.method != "colgen":
+        option = "--" + next(iter(growth)).replace("_", "-")
+        raise InputError(f"{option} steers column generation: use it with --method colgen")
+    if args.flat_depth is not None and args.flat_depth < 0:
+        raise InputError(f"--flat-depth {args.flat_depth}: must be 0 or more")
+    if args.partners_per_leak is not None and not 1 <= args.partners_per_leak <= 8:
+        raise InputError(f"--partners-per-leak {args.partners_per_leak}: must be from 1 to 8")
     solver = _solve_colgen if args.method == "colgen" else solve
     result = solver(
         space,
@@ -515,6 +540,7 @@ def _run_solve(args) -> int:
         gap=not args.no_gap,
         max_memory=args.max_memory,
         progress=progress,
+        **growth,
     )
     print(result.summary())
     if args.out and result.x is not None:

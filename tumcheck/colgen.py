@@ -683,7 +683,7 @@ class _RelaxedMaster:
     ):
         self.fans, self.costs, self.rhs, self.fixed = fans, costs, rhs, fixed
         self.flat_depth = int(flat_depth)
-        self.partners_per_leak = max(1, min(int(partners_per_leak), 8))
+        self.partners_per_leak = int(partners_per_leak)  # 1..8, checked by solve_colgen
         space = fans.space
         self.highs = new_highs()
         for option, value in (
@@ -956,6 +956,18 @@ def _restricted_model(fans: EdgeFans, costs: QuadrangleCosts, boundary, ids: np.
     )
 
 
+def _check_growth(flat_depth: int, partners_per_leak: int) -> None:
+    """One-line errors for the growth parameters (the candidate lists hold 8 partners per flag)."""
+    if isinstance(flat_depth, bool) or not isinstance(flat_depth, (int, np.integer)) or flat_depth < 0:
+        raise InputError(f"flat_depth={flat_depth!r} must be an integer >= 0")
+    if (
+        isinstance(partners_per_leak, bool)
+        or not isinstance(partners_per_leak, (int, np.integer))
+        or not 1 <= partners_per_leak <= 8
+    ):
+        raise InputError(f"partners_per_leak={partners_per_leak!r} must be an integer from 1 to 8")
+
+
 def solve_colgen(
     space: TriangleSpace,
     boundary,
@@ -989,11 +1001,18 @@ def solve_colgen(
     found negative columns, e.g. for costs below 0), ``final_pricing``
     (:meth:`PricingRound.as_dict`: minimum reduced cost, Lagrangian bound) and
     ``duals`` (row duals, 0 outside the region).
+
+    ``flat_depth`` and ``partners_per_leak`` set how far the region grows at a
+    leak (module docstring).  They change the path, never the optimum or its
+    proof.  The defaults (6, 2) suit boxes that the boundary fills; in a box
+    much wider than the boundary, ``flat_depth=0, partners_per_leak=4`` keeps
+    the region close to the duals' support (README, performance table).
     """
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
     if final_pricing not in ("full", "bound"):
         raise InputError(f"unknown final_pricing {final_pricing!r}: expected 'full' or 'bound'")
+    _check_growth(flat_depth, partners_per_leak)
     from tumcheck.boundary import rhs_d
 
     start = time.perf_counter()
@@ -1400,6 +1419,8 @@ def solve_ilp_colgen(
     cut_rounds: int = 20,
     progress: bool = False,
     tol: float = DEFAULT_TOLERANCE,
+    flat_depth: int = 6,
+    partners_per_leak: int = 2,
 ) -> ColumnGenerationResult:
     """The ILP (8): LP by :func:`solve_colgen`, reduced-cost fixing, root {0, 1/2}-cuts, HiGHS branch and cut.
 
@@ -1426,8 +1447,11 @@ def solve_ilp_colgen(
     ``kept_quadrangles`` / ``dictionary_quadrangles``, ``cut_rounds`` (bound
     and number of cuts per round), ``root_bound``, ``gap_closed`` (the share
     of ``ILP - LP`` closed by the cuts) and the times of each step.
+    ``flat_depth`` / ``partners_per_leak`` go to :func:`solve_colgen`.
     """
     import highspy  # noqa: F401  (fail early if missing)
+
+    _check_growth(flat_depth, partners_per_leak)
 
     start = time.perf_counter()
 
@@ -1445,6 +1469,8 @@ def solve_ilp_colgen(
         time_limit=time_limit,
         progress=progress,
         tol=tol,
+        flat_depth=flat_depth,
+        partners_per_leak=partners_per_leak,
         fans=fans,
     )
     timings = {"lp": lp.timings["total"]}
