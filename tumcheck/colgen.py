@@ -79,6 +79,13 @@ the full model is only 1.5 times slower.  With the
 area energy alone (all quadrangle costs 0) every frontier column is free and
 the whole dictionary is generated.
 
+The flat continuations are what floods the sheets: with ``flat_depth=0`` (and
+``partners_per_leak=4`` against the extra rounds) the region of that
+``(6, 6, 2)`` box stays at 5,409 triangles, close to the 4,226 that carry a
+nonzero dual at the optimum, and the solve is about 3 times faster; in the
+``(4, 4, 2)`` box, where the sheets are short, the extra rounds (31 against 8)
+make it slower, so the defaults stay.
+
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of
 the full polytope where the other columns are 0, hence a vertex of the full
