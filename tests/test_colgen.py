@@ -194,6 +194,21 @@ def test_bad_input_and_limits():
             solve_ilp_colgen(space, rectangle(space, 2, 2, conormal="up"), **bad)
 
 
+def test_history_the_master_bound_climbs_to_the_optimum():
+    # Each grown master is a relaxation of the previous one's relaxation target, so with costs >= 0 its
+    # optimum never falls; the last one has no leak and is the LP optimum.
+    space = TriangleSpace((3, 3, 2), 5)
+    result = solve_colgen(space, parse_boundary(space, "rect:2x2", "up"))
+    history = result.details["history"]
+    assert len(history) == result.details["rounds"] >= 2
+    bounds = [entry["master_objective"] for entry in history]
+    assert all(later >= earlier - 1e-9 for earlier, later in zip(bounds, bounds[1:], strict=False))
+    assert abs(bounds[-1] - result.objective) <= 1e-9 * max(1.0, abs(result.objective))
+    assert history[-1]["leaks"] == 0 and all(entry["leaks"] > 0 for entry in history[:-1])
+    regions = [entry["region_triangles"] for entry in history]
+    assert regions == sorted(regions) and regions[-1] == result.details["region_triangles"]
+
+
 @pytest.mark.parametrize("flat_depth, partners_per_leak", [(0, 1), (0, 4), (1, 8), (12, 2)])
 def test_growth_parameters_change_the_path_not_the_optimum_or_its_proof(flat_depth, partners_per_leak):
     space = TriangleSpace((3, 3, 2), 5)

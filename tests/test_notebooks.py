@@ -14,6 +14,7 @@ def test_notebooks_exist_and_carry_no_outputs():
         "01-theorem-1.ipynb",
         "02-lp-relaxation.ipynb",
         "03-counterexample-search.ipynb",
+        "04-column-generation.ipynb",
     ]
     for path in NOTEBOOKS:
         book = nbformat.read(path, as_version=4)

@@ -81,8 +81,9 @@ the whole dictionary is generated.
 
 The flat continuations are what floods the sheets: with ``flat_depth=0`` (and
 ``partners_per_leak=4`` against the extra rounds) the region of that
-``(6, 6, 2)`` box stays at 5,409 triangles, close to the 4,226 that carry a
-nonzero dual at the optimum, and the solve is about 3 times faster; in the
+``(6, 6, 2)`` box stays at 5,409 triangles (2,442 of them carry a nonzero
+dual at the end; 4,226 do with the defaults), and the solve is about 3 times
+faster; in the
 ``(4, 4, 2)`` box, where the sheets are short, the extra rounds (31 against 8)
 make it slower, so the defaults stay.
 
@@ -1006,8 +1007,11 @@ def solve_colgen(
     ``quadrangle_ids`` (canonical ids of the model's quadrangles),
     ``pricing_rounds`` (dictionary-wide pricing passes; more than one when one
     found negative columns, e.g. for costs below 0), ``final_pricing``
-    (:meth:`PricingRound.as_dict`: minimum reduced cost, Lagrangian bound) and
-    ``duals`` (row duals, 0 outside the region).
+    (:meth:`PricingRound.as_dict`: minimum reduced cost, Lagrangian bound),
+    ``duals`` (row duals, 0 outside the region) and ``history`` (one entry per
+    master solve: ``master_objective``, a lower bound of (9) while every cost
+    is ``>= 0``; ``region_triangles``, ``generated_quadrangles``, ``leaks``
+    and the cumulative ``simplex_iterations``).
 
     ``flat_depth`` and ``partners_per_leak`` set how far the region grows at a
     leak (module docstring).  They change the path, never the optimum or its
@@ -1042,6 +1046,7 @@ def solve_colgen(
         bar = tqdm(desc="row/column generation", unit="round")
     status, message, rounds, final, pricing_rounds = "error", "", 0, None, 0
     solve_time = grow_time = price_time = 0.0
+    history: list[dict[str, Any]] = []
     try:
         while rounds < max_rounds:
             left = remaining()
@@ -1066,11 +1071,21 @@ def solve_colgen(
             t0 = time.perf_counter()
             used = master.used_frontier(x, pricing_tolerance)
             price_time += time.perf_counter() - t0
+            history.append(
+                {
+                    "round": rounds,
+                    "master_objective": float(master.highs.getInfo().objective_function_value),
+                    "region_triangles": int(master.in_region.sum()),
+                    "generated_quadrangles": int(master.generated),
+                    "leaks": int(len(used)),
+                    "simplex_iterations": int(master.simplex_iterations),
+                }
+            )
             if bar is not None:
                 bar.update(1)
                 bar.set_postfix_str(
-                    f"bound {master.highs.getInfo().objective_function_value:.8g}, region "
-                    f"{int(master.in_region.sum())} triangles, {len(used)} leaks"
+                    f"bound {history[-1]['master_objective']:.8g}, region "
+                    f"{history[-1]['region_triangles']} triangles, {len(used)} leaks"
                 )
             if len(used):
                 t0 = time.perf_counter()
@@ -1124,6 +1139,7 @@ def solve_colgen(
         "pricing_rounds": pricing_rounds,
         "flat_depth": flat_depth,
         "partners_per_leak": partners_per_leak,
+        "history": history,
     }
     empty = np.zeros(0, dtype=np.int64)
     result = ColumnGenerationResult(
