@@ -194,6 +194,25 @@ def test_bad_input_and_limits():
             solve_ilp_colgen(space, rectangle(space, 2, 2, conormal="up"), **bad)
 
 
+def test_dominated_quadrangles_left_out_of_the_master_price_nonnegative():
+    # A region quadrangle with w_q >= m_a + m_b (the two flags' frontier costs) stays out of the master; the
+    # frontier columns bound the duals, so its reduced cost is >= 0. Check that over the whole dictionary,
+    # independently of the pool's own check, from the final duals.
+    space = TriangleSpace((3, 3, 2), 5)
+    boundary = parse_boundary(space, "rect:2x2", "up")
+    result = solve_colgen(space, boundary)
+    assert result.details["dominated_quadrangles"] > 0
+    quads = space.quadrangles()
+    y = result.details["duals"]
+    cost = build_model(space, boundary).cost[space.n_oriented :]
+    reduced = cost + y[3 * quads.plus + quads.plus_side] + y[3 * quads.minus + quads.minus_side]
+    in_master = np.zeros(quads.size, dtype=bool)
+    in_master[result.details["quadrangle_ids"]] = True
+    assert reduced[~in_master].min() >= -1e-9
+    assert result.details["final_pricing"]["min_reduced_cost"] <= reduced[~in_master].min() + 1e-12
+    assert abs(result.objective - solve_lp(build_model(space, boundary)).objective) <= 1e-9 * result.objective
+
+
 def test_history_the_master_bound_climbs_to_the_optimum():
     # Each grown master is a relaxation of the previous one's relaxation target, so with costs >= 0 its
     # optimum never falls; the last one has no leak and is the LP optimum.

@@ -15,7 +15,11 @@ A *region* ``R`` of oriented triangles (at first the conormal triangles ``J``)
 carries the rows of its flags.  The master holds
 
 * the triangle columns of ``R`` (``J`` fixed to 1),
-* every quadrangle column between two triangles of ``R``,
+* every quadrangle column between two triangles of ``R``, except those with
+  ``w_q >= m_a + m_b`` (the frontier costs of its two flags, below): the
+  master's dual has ``y_f >= -m_f``, so their reduced cost is ``>= 0`` and
+  they are kept in a pool, offered again whenever frontier costs rise and
+  priced explicitly before the final round,
 * one **frontier column** per flag ``f = (T, e)`` of ``R``: ``-1`` in row ``f``,
   cost ``m_f`` = the least weight of a quadrangle joining ``f`` to a triangle
   outside ``R``.
@@ -106,6 +110,7 @@ True
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -715,6 +720,14 @@ class _RelaxedMaster:
         self.col_ref = _Grow(np.int64)
         self.simplex_iterations = 0
         self.generated = 0
+        # Cost of each row's live frontier column (inf: none), and the region quadrangles kept out of the
+        # master because two frontier columns dominate them (see _offer_quadrangles).
+        self.frontier_cost = _Grow(np.float64, fill=np.inf)
+        self.pool_cost = _Grow(np.float64)
+        self.pool_plus = _Grow(np.int64)
+        self.pool_minus = _Grow(np.int64)
+        self.pool_ids = _Grow(np.int64)
+        self.pool_alive = _Grow(bool)
 
     # ------------------------------------------------------------ columns
     def _add_columns(self, kind, ref, cost, lower, upper, starts, index, values) -> np.ndarray:
@@ -758,6 +771,7 @@ class _RelaxedMaster:
         live = (pointer < 8) & (tri >= 0)
         self.frontier_col.data[rows] = -1
         self.frontier_tri.data[rows] = np.where(live, tri, -1)
+        self.frontier_cost.data[rows] = np.where(live, cost, np.inf)
         rows_live = rows[live]
         n = len(rows_live)
         cols = self._add_columns(
@@ -838,6 +852,7 @@ class _RelaxedMaster:
         self.row_flag.extend(new_flags)
         for grow in (self.frontier_col, self.frontier_tri, self.candidate_pointer):
             grow.extend(np.full(len(new_flags), -1 if grow is not self.candidate_pointer else 0))
+        self.frontier_cost.extend(np.full(len(new_flags), np.inf))
         self.candidates.extend(np.full((len(new_flags), 8), -1))
         self.candidate_cost.extend(np.full((len(new_flags), 8), np.inf))
         self.candidates_complete.extend(np.zeros(len(new_flags), dtype=bool))
@@ -860,14 +875,13 @@ class _RelaxedMaster:
         # smaller flag when both triangles are new).
         is_new = np.zeros(len(self.in_region), dtype=bool)
         is_new[new_tri] = True
+        inner = []
         for flags, (pairs, partner, cost) in zip(levels, blocks, strict=True):
             own = flags[pairs.source]
             other_flag = np.where(own == pairs.plus_flag, pairs.minus_flag, pairs.plus_flag)
             inside = self.in_region[partner] & (~is_new[partner] | (own < other_flag))
             if inside.any():
-                self._add_quadrangles(
-                    cost[inside], pairs.plus_flag[inside], pairs.minus_flag[inside], pairs.ids[inside]
-                )
+                inner.append((cost[inside], pairs.plus_flag[inside], pairs.minus_flag[inside], pairs.ids[inside]))
             rows = self.row_of[flags]
             self._fill_candidates(rows, pairs, partner, cost)
         rows_new = self.row_of[new_flags]
@@ -878,7 +892,70 @@ class _RelaxedMaster:
         ]
         self._advance(affected)
         self._set_frontier(np.concatenate([affected, rows_new]))
+        # Frontier costs only rise, so pooled quadrangles may stop being dominated: offer them again.
+        self._release_pool()
+        if inner:
+            self._offer_quadrangles(*(np.concatenate(parts) for parts in zip(*inner, strict=True)))
         return n
+
+    # ------------------------------------------------------------ dominated quadrangles
+    def _dominated(self, cost: np.ndarray, plus_flag: np.ndarray, minus_flag: np.ndarray) -> np.ndarray:
+        """``w_q >= m_a + m_b``: the frontier columns of both flags do the quadrangle's job for no more.
+
+        The master's dual satisfies ``y_f >= -m_f`` for every live frontier column, so such a
+        quadrangle has ``d_q = w_q + y_a + y_b >= 0`` at every master optimum: leaving it out changes
+        neither the master's optimum nor its duals' feasibility (up to HiGHS's dual tolerance, which
+        the explicit check in :meth:`price_pool` covers).
+        """
+        bound = self.frontier_cost.data[self.row_of[plus_flag]] + self.frontier_cost.data[self.row_of[minus_flag]]
+        return cost >= bound
+
+    def _offer_quadrangles(self, cost, plus_flag, minus_flag, ids) -> None:
+        dominated = self._dominated(cost, plus_flag, minus_flag)
+        keep = ~dominated
+        if keep.any():
+            self._add_quadrangles(cost[keep], plus_flag[keep], minus_flag[keep], ids[keep])
+        if dominated.any():
+            self.pool_cost.extend(cost[dominated])
+            self.pool_plus.extend(plus_flag[dominated])
+            self.pool_minus.extend(minus_flag[dominated])
+            self.pool_ids.extend(ids[dominated])
+            self.pool_alive.extend(np.ones(int(dominated.sum()), dtype=bool))
+
+    def _take_from_pool(self, take: np.ndarray) -> None:
+        """Move pooled quadrangles (positions ``take``) into the master."""
+        if len(take):
+            self.pool_alive.data[take] = False
+            pool = (self.pool_cost, self.pool_plus, self.pool_minus, self.pool_ids)
+            self._add_quadrangles(*(part.data[take] for part in pool))
+
+    def _release_pool(self) -> None:
+        alive = np.flatnonzero(self.pool_alive.view)
+        if len(alive):
+            free = ~self._dominated(self.pool_cost.data[alive], self.pool_plus.data[alive], self.pool_minus.data[alive])
+            self._take_from_pool(alive[free])
+
+    @property
+    def pooled(self) -> int:
+        """Region quadrangles currently left out as dominated."""
+        return int(self.pool_alive.view.sum())
+
+    def price_pool(self, duals: np.ndarray, threshold: float) -> tuple[float, int]:
+        """Reduced costs of the pooled quadrangles at row ``duals``; those below ``threshold`` join the master.
+
+        Returns the minimum and its quadrangle id (``inf, -1`` for an empty pool), which the final
+        pricing round reports with its own.
+        """
+        alive = np.flatnonzero(self.pool_alive.view)
+        if not len(alive):
+            return np.inf, -1
+        y = np.zeros(len(self.row_of))
+        y[self.row_flag.view] = duals
+        reduced = self.pool_cost.data[alive] + y[self.pool_plus.data[alive]] + y[self.pool_minus.data[alive]]
+        least = int(np.argmin(reduced))
+        found = float(reduced[least]), int(self.pool_ids.data[alive[least]])
+        self._take_from_pool(alive[reduced < threshold])
+        return found
 
     def grow(self, rows: np.ndarray) -> int:
         """The surface leaves the region at ``rows``: bring in the cheapest outside triangles behind them.
@@ -1092,6 +1169,13 @@ def solve_colgen(
                 master.grow(used)
                 grow_time += time.perf_counter() - t0
                 continue
+            # The region's quadrangles left out as dominated are priced here: the final round below
+            # skips every quadrangle between region triangles.
+            t0 = time.perf_counter()
+            pool_min, pool_argmin = master.price_pool(y, -pricing_tolerance)
+            price_time += time.perf_counter() - t0
+            if pool_min < -pricing_tolerance:
+                continue
             final = price_dictionary(
                 fans,
                 costs,
@@ -1104,6 +1188,8 @@ def solve_colgen(
                 block_pairs=block_pairs,
                 master=master.in_region,
             )
+            if pool_min < final.min_reduced_cost:
+                final = dataclasses.replace(final, min_reduced_cost=pool_min, argmin=("quadrangle", pool_argmin))
             price_time += final.seconds
             pricing_rounds += 1
             if final.negative_quadrangles.size or final.negative_triangles.size:
@@ -1132,6 +1218,7 @@ def solve_colgen(
         "master_rows": int(master.row_flag.size),
         "master_columns": int(master.col_kind.size),
         "generated_quadrangles": int(len(ids)),
+        "dominated_quadrangles": master.pooled,
         "dictionary_quadrangles": int(fans.n_quadrangles),
         "quadrangle_ids": ids,
         "simplex_iterations": master.simplex_iterations,
