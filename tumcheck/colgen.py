@@ -87,9 +87,8 @@ The flat continuations are what floods the sheets: with ``flat_depth=0`` (and
 ``partners_per_leak=4`` against the extra rounds) the region of that
 ``(6, 6, 2)`` box stays at 5,409 triangles (2,442 of them carry a nonzero
 dual at the end; 4,226 do with the defaults), and the solve is about 3 times
-faster; in the
-``(4, 4, 2)`` box, where the sheets are short, the extra rounds (31 against 8)
-make it slower, so the defaults stay.
+faster.  In the ``(4, 4, 2)`` box, where the sheets are short, the extra
+rounds (31 against 8) make it slower, so the defaults stay.
 
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of
