@@ -135,6 +135,7 @@ def run_colgen(
         "rounds": details["rounds"],
         "region": details["region_triangles"],
         "generated": details["generated_quadrangles"],
+        "dominated": details.get("dominated_quadrangles"),
         "min_reduced_cost": final.get("min_reduced_cost"),
         "lagrangian_bound": final.get("lagrangian_bound"),
         "final_pricing_s": final.get("seconds"),
@@ -213,7 +214,8 @@ def compare(
     if "solver" in colgen:
         print(
             f"  colgen: {colgen['rounds']} rounds, region {colgen['region']} triangles, {colgen['generated']} "
-            f"quadrangles generated; final pricing ({final_pricing}) {colgen['final_pricing_s']:.3f} s, "
+            f"quadrangles generated ({colgen['dominated']} more left out as dominated); "
+            f"final pricing ({final_pricing}) {colgen['final_pricing_s']:.3f} s, "
             f"min reduced cost {colgen['min_reduced_cost']:.3g}, Lagrangian bound {colgen['lagrangian_bound']:.12g}"
         )
     row = {"instance": [list(shape), max_edge_sq, boundary, conormal], "growth": list(growth), "colgen": colgen}
