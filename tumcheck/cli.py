@@ -498,6 +498,7 @@ def _run_solve(args) -> int:
     import json
     from pathlib import Path
 
+    from tumcheck.colgen import MAX_PARTNERS_PER_LEAK
     from tumcheck.errors import InputError
     from tumcheck.fig5 import hunt_boundary
     from tumcheck.lattice import TriangleSpace
@@ -524,8 +525,8 @@ def _run_solve(args) -> int:
         raise InputError(f"{option} steers column generation: use it with --method colgen")
     if args.flat_depth is not None and args.flat_depth < 0:
         raise InputError(f"--flat-depth {args.flat_depth}: must be 0 or more")
-    if args.partners_per_leak is not None and not 1 <= args.partners_per_leak <= 8:
-        raise InputError(f"--partners-per-leak {args.partners_per_leak}: must be from 1 to 8")
+    if args.partners_per_leak is not None and not 1 <= args.partners_per_leak <= MAX_PARTNERS_PER_LEAK:
+        raise InputError(f"--partners-per-leak {args.partners_per_leak}: must be from 1 to {MAX_PARTNERS_PER_LEAK}")
     solver = _solve_colgen if args.method == "colgen" else solve
     result = solver(
         space,

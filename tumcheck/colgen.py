@@ -138,6 +138,7 @@ __all__ = [
     "price_dictionary",
     "full_d_bytes",
     "solve_colgen",
+    "MAX_PARTNERS_PER_LEAK",
     "ParityCut",
     "zero_half_cuts",
     "solve_ilp_colgen",
@@ -147,6 +148,8 @@ __all__ = [
 # canonical direction of its sides 0, 1, 2 (a->b, b->c, c->a); as in lattice.
 _POSITIVE_SIDE_SIGNS = np.array([1, 1, -1], dtype=np.int64)
 _DEFAULT_BLOCK_PAIRS = 1 << 16
+# Each region flag keeps its 8 cheapest outside partners (the candidate lists), so at most 8 join per leak.
+MAX_PARTNERS_PER_LEAK = 8
 
 
 # ===================================================================== fans
@@ -939,8 +942,9 @@ class _RelaxedMaster:
         """Region quadrangles currently left out as dominated."""
         return int(self.pool_alive.view.sum())
 
-    def price_pool(self, duals: np.ndarray, threshold: float) -> tuple[float, int]:
-        """Reduced costs of the pooled quadrangles at row ``duals``; those below ``threshold`` join the master.
+    def price_pool(self, y: np.ndarray, threshold: float) -> tuple[float, int]:
+        """Reduced costs of the pooled quadrangles at flag duals ``y`` (:meth:`full_duals`); those below
+        ``threshold`` join the master.
 
         Returns the minimum and its quadrangle id (``inf, -1`` for an empty pool), which the final
         pricing round reports with its own.
@@ -948,8 +952,6 @@ class _RelaxedMaster:
         alive = np.flatnonzero(self.pool_alive.view)
         if not len(alive):
             return np.inf, -1
-        y = np.zeros(len(self.row_of))
-        y[self.row_flag.view] = duals
         reduced = self.pool_cost.data[alive] + y[self.pool_plus.data[alive]] + y[self.pool_minus.data[alive]]
         least = int(np.argmin(reduced))
         found = float(reduced[least]), int(self.pool_ids.data[alive[least]])
@@ -1041,15 +1043,17 @@ def _restricted_model(fans: EdgeFans, costs: QuadrangleCosts, boundary, ids: np.
 
 
 def _check_growth(flat_depth: int, partners_per_leak: int) -> None:
-    """One-line errors for the growth parameters (the candidate lists hold 8 partners per flag)."""
+    """One-line errors for the growth parameters (the candidate lists hold ``MAX_PARTNERS_PER_LEAK`` per flag)."""
     if isinstance(flat_depth, bool) or not isinstance(flat_depth, (int, np.integer)) or flat_depth < 0:
         raise InputError(f"flat_depth={flat_depth!r} must be an integer >= 0")
     if (
         isinstance(partners_per_leak, bool)
         or not isinstance(partners_per_leak, (int, np.integer))
-        or not 1 <= partners_per_leak <= 8
+        or not 1 <= partners_per_leak <= MAX_PARTNERS_PER_LEAK
     ):
-        raise InputError(f"partners_per_leak={partners_per_leak!r} must be an integer from 1 to 8")
+        raise InputError(
+            f"partners_per_leak={partners_per_leak!r} must be an integer from 1 to {MAX_PARTNERS_PER_LEAK}"
+        )
 
 
 def solve_colgen(
@@ -1171,14 +1175,15 @@ def solve_colgen(
             # The region's quadrangles left out as dominated are priced here: the final round below
             # skips every quadrangle between region triangles.
             t0 = time.perf_counter()
-            pool_min, pool_argmin = master.price_pool(y, -pricing_tolerance)
+            duals = master.full_duals(y)
+            pool_min, pool_argmin = master.price_pool(duals, -pricing_tolerance)
             price_time += time.perf_counter() - t0
             if pool_min < -pricing_tolerance:
                 continue
             final = price_dictionary(
                 fans,
                 costs,
-                master.full_duals(y),
+                duals,
                 rhs,
                 fixed,
                 threshold=-pricing_tolerance,
@@ -1559,8 +1564,6 @@ def solve_ilp_colgen(
     ``flat_depth`` / ``partners_per_leak`` go to :func:`solve_colgen`.
     """
     import highspy  # noqa: F401  (fail early if missing)
-
-    _check_growth(flat_depth, partners_per_leak)
 
     start = time.perf_counter()
 
