@@ -5,7 +5,7 @@ is its own), from the same ``TriangleSpace`` parameters and boundary spec:
 
 * **colgen** -- :func:`tumcheck.colgen.solve_colgen`: everything from the
   (lazy) triangle space to the checked answer, including the final pricing
-  round over every quadrangle (``--final-pricing``, default ``full``);
+  round over every quadrangle (``--final-pricing``, default ``exact``);
 * **CLP** -- CLP's dual simplex (cylp) on the full D, the paper's solver;
 * **HiGHS** -- HiGHS's dual simplex on the full D (:func:`tumcheck.solve.solve_lp`).
 
@@ -93,7 +93,7 @@ def run_colgen(
     max_edge_sq,
     boundary,
     conormal,
-    final_pricing="full",
+    final_pricing="exact",
     time_limit=None,
     energy="willmore",
     flat_depth=6,
@@ -182,7 +182,7 @@ def compare(
     conormal,
     *,
     timeout=None,
-    final_pricing="full",
+    final_pricing="exact",
     peers=True,
     energy="willmore",
     repeats=1,
@@ -330,7 +330,7 @@ def main(argv=None) -> int:
     parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
     parser.add_argument("--beyond-memory", action="store_true", help="only the space whose full D exceeds memory")
-    parser.add_argument("--final-pricing", choices=["full", "bound"], default="full")
+    parser.add_argument("--final-pricing", choices=["exact", "full", "bound"], default="exact")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per solver and instance")
     parser.add_argument("--json", help="write all numbers here")
     parser.add_argument(

@@ -120,8 +120,9 @@ def test_column_generation_matches_highs_on_the_full_model(shape, max_edge_sq, s
     assert mine.integrality.vertex_proved and mine.integrality.feasible
     assert mine.integrality.integral == full.integrality.integral
     final = mine.details["final_pricing"]
-    assert final["mode"] == "full" and final["min_reduced_cost"] >= -1e-9
-    assert final["priced_quadrangles"] == EdgeFans(space, drop).n_quadrangles  # every quadrangle priced
+    assert final["mode"] == "exact" and final["min_reduced_cost"] >= -1e-9
+    # every quadrangle is priced or certified by its edge's bound
+    assert final["priced_quadrangles"] + final["bounded_quadrangles"] == EdgeFans(space, drop).n_quadrangles
     assert abs(final["lagrangian_bound"] - mine.objective) <= 1e-9 * max(1.0, abs(mine.objective))
     # The answer lives on the restricted model: its columns are the model's, and the quadrangles are real ones.
     ids = mine.details["quadrangle_ids"]
@@ -150,6 +151,48 @@ def test_final_pricing_bound_mode_agrees_with_the_full_sweep():
     shaken[np.flatnonzero(shaken)[:5]] -= 1.0
     worse = price_dictionary(fans, costs, shaken, rhs_d(boundary), boundary.fixed_triangles)
     assert worse.min_reduced_cost < -0.5 and worse.lagrangian_bound < full.lagrangian_bound - 1e-6
+
+
+def _same_pricing(a, b):
+    assert a.min_reduced_cost == b.min_reduced_cost
+    assert abs(a.lagrangian_bound - b.lagrangian_bound) <= 1e-12 * max(1.0, abs(b.lagrangian_bound))
+    assert np.array_equal(np.sort(a.negative_quadrangles), np.sort(b.negative_quadrangles))
+    assert np.array_equal(a.negative_triangles, b.negative_triangles)
+    # the reported column attains the minimum
+    assert a.argmin[0] == b.argmin[0]
+
+
+@pytest.mark.parametrize(
+    "energy, threshold, shake",
+    [("willmore", -1e-9, 0.0), ("willmore", 0.7, 0.0), ("willmore", -1e-9, 1.0), ("area", 0.2, 0.5)],
+)
+def test_exact_pricing_skips_edges_yet_reports_what_the_full_sweep_reports(energy, threshold, shake):
+    """Optimal duals, a positive threshold (reduced-cost fixing) and shaken duals (negative columns exist)."""
+    from tumcheck.boundary import rhs_d
+
+    space = TriangleSpace((3, 3, 2), 5)
+    boundary = parse_boundary(space, "rect:2x2", "up")
+    result = solve_colgen(space, boundary, energy)
+    y = result.details["duals"].copy()
+    if shake:
+        rng = np.random.default_rng(7)
+        support = np.flatnonzero(y)
+        y[rng.choice(support, 20, replace=False)] -= shake
+    fans = EdgeFans(space)
+    costs = QuadrangleCosts(fans, energy)
+    args = (fans, costs, y, rhs_d(boundary), boundary.fixed_triangles)
+    full = price_dictionary(*args, threshold=threshold, mode="full")
+    exact = price_dictionary(*args, threshold=threshold, mode="exact")
+    _same_pricing(exact, full)
+    assert exact.priced + exact.bounded == full.priced == fans.n_quadrangles
+    # Below a positive threshold every edge may hold a listed column (its bound is at most 0): nothing is skipped.
+    assert (exact.bounded > 0) == (threshold < 0)
+    # Both equal the brute-force minimum from D's transpose (fixed triangles sit at their bound and are left out).
+    model = build_model(space, boundary, energy)
+    reduced = model.cost - model.matrix.matrix.T @ y
+    free_triangles = np.setdiff1d(np.arange(space.n_oriented), boundary.fixed_triangles)
+    brute = min(float(reduced[space.n_oriented :].min()), float(reduced[free_triangles].min()))
+    assert abs(exact.min_reduced_cost - brute) <= 1e-12 * max(1.0, abs(brute))
 
 
 @pytest.mark.parametrize("name", SMALL_CERTIFICATES)
@@ -303,7 +346,9 @@ def test_benchmark_instance_matches_highs():
     mine = solve_colgen(space, boundary)
     assert abs(mine.objective - full.objective) <= 1e-9 * full.objective
     assert mine.integrality.integral == full.integrality.integral
-    assert mine.details["final_pricing"]["priced_quadrangles"] == 1802544
+    final = mine.details["final_pricing"]
+    assert final["priced_quadrangles"] + final["bounded_quadrangles"] == 1802544
+    assert final["bounded_quadrangles"] > 1_000_000  # most edges lie where y = 0
 
 
 # ------------------------------------------------------------------- CLI
@@ -318,7 +363,7 @@ def test_cli_solve_method_colgen_agrees_with_highs(capsys):
         line = next(x for x in out.splitlines() if x.startswith("objective:"))
         objectives[method] = float(line.split()[1])
         assert "integral:" in out
-    assert "final pricing (full) over the whole dictionary" in out
+    assert "final pricing (exact) over the whole dictionary" in out
     assert objectives["colgen"] == pytest.approx(objectives["highs"], rel=1e-9)
     assert main(argv + ["--method", "colgen", "--ilp", "--quiet"]) == 0
     assert "proven optimal" in capsys.readouterr().out

@@ -53,10 +53,15 @@ zeros, is feasible for (9) (no frontier column in use, every row outside ``R``
 reads ``0 = 0``), ``y`` is dual feasible for all of (9) within the tolerance and
 complementary to it, so the point is optimal for (9).  The round also returns
 the Lagrangian bound ``L(y) = y.r' + sum_j min(d_j l_j, d_j u_j)`` over all
-columns, a lower bound on (9) for any ``y``.  With ``final_pricing="bound"``
-the edges whose flags all have ``y >= 0`` are certified by the bound
-``d_q >= (least weight) + min y_plus + min y_minus`` instead of being enumerated
-(the Willmore and area weights are ``>= 0``).
+columns, a lower bound on (9) for any ``y``.  An edge needs no enumeration
+when its bound ``d_q >= (least weight) + (min y_plus + min y_minus)`` is
+``>= 0`` (the Willmore and area weights are ``>= 0``; with ``y = 0`` outside
+``R`` this holds for most edges) and not below the least reduced cost found
+elsewhere: its quadrangles can change neither the minimum nor the bound.  The
+default ``final_pricing="exact"`` skips exactly those and reports the same
+minimum, column and bound as ``"full"``, which enumerates every quadrangle;
+``"bound"`` also skips edges that might hold the minimum and reports a lower
+bound of it (:func:`price_dictionary`).
 
 Growth and limits
 -----------------
@@ -560,7 +565,7 @@ def price_dictionary(
     fixed: np.ndarray,
     *,
     threshold: float = -1e-9,
-    mode: Literal["full", "bound"] = "full",
+    mode: Literal["exact", "full", "bound"] = "exact",
     limit: int | None = None,
     block_pairs: int = _DEFAULT_BLOCK_PAIRS,
     master: np.ndarray | None = None,
@@ -572,16 +577,45 @@ def price_dictionary(
     ``d_T = c_T - (y_3T + y_3T+1 + y_3T+2)``.  Collects the columns with
     ``d < threshold`` (``limit`` most negative of each kind) and accumulates the
     Lagrangian bound ``y.r' + sum_j min(d_j l_j, d_j u_j)`` with ``l = u = 1`` on
-    ``fixed`` and ``[0, 1]`` elsewhere.  ``mode="bound"`` skips the edges whose
-    bound ``costs.lower_bound + min y_plus + min y_minus`` is ``>= 0``
-    (their quadrangles have ``d >= 0`` and add nothing to the bound).
+    ``fixed`` and ``[0, 1]`` elsewhere.
+
+    Every quadrangle of edge ``e`` has ``d_q >= low_e = c_min + (min y_plus +
+    min y_minus)`` over the edge's flags (``c_min`` = ``costs.lower_bound``; the
+    same association as ``d_q``, so the inequality holds in floating point
+    too, rounding being monotone).  An edge with ``low_e >= max(0, threshold)``
+    holds no column below ``threshold`` and adds exactly 0 to the bound.
+
+    * ``mode="exact"`` (default) also skips such an edge when ``low_e`` is at
+      least the least reduced cost found elsewhere: the minimum, its column, the
+      lists and the bound are those of ``"full"``, without enumerating the
+      edges (usually most of the dictionary, where ``y = 0``) that cannot
+      change them.
+    * ``mode="full"`` computes every quadrangle's reduced cost.
+    * ``mode="bound"`` skips every edge with ``low_e >= max(0, threshold)``; the
+      minimum reported is then a lower bound (the skipped edges count with
+      their ``low_e``).
 
     ``master`` (a mask over oriented triangles) marks the columns of a master
     problem -- its triangles and every quadrangle between two of them -- whose
     reduced costs the master's own optimality settles (a column at its upper
     bound may price negative): they count in the bound but not in the
     minimum or the negative lists.
+
+    >>> from tumcheck.boundary import parse_boundary, rhs_d
+    >>> space = TriangleSpace((2, 2, 1), max_edge_sq=2)
+    >>> boundary = parse_boundary(space, "rect:2x2", "up")
+    >>> fans = EdgeFans(space)
+    >>> costs = QuadrangleCosts(fans)
+    >>> y = solve_colgen(space, boundary).details["duals"]
+    >>> rounds = {m: price_dictionary(fans, costs, y, rhs_d(boundary), boundary.fixed_triangles, mode=m)
+    ...           for m in ("full", "exact")}
+    >>> rounds["exact"].min_reduced_cost == rounds["full"].min_reduced_cost >= -1e-9
+    True
+    >>> rounds["exact"].priced + rounds["exact"].bounded == rounds["full"].priced == fans.n_quadrangles
+    True
     """
+    if mode not in ("exact", "full", "bound"):
+        raise InputError(f"unknown pricing mode {mode!r}: expected 'exact', 'full' or 'bound'")
     start = time.perf_counter()
     y = np.asarray(duals, dtype=np.float64)
     space = fans.space
@@ -597,41 +631,53 @@ def price_dictionary(
         argmin = ("triangle", int(np.flatnonzero(outside)[np.argmin(triangle_d[outside])]))
     neg_tri = np.flatnonzero((triangle_d < threshold) & outside)
     neg_tri = neg_tri[np.argsort(triangle_d[neg_tri], kind="stable")][:limit]
-    skip = np.zeros(space.n_edges, dtype=bool)
-    if mode == "bound":
+    nonempty = fans.k > 0
+    low = np.full(space.n_edges, np.inf)
+    if mode == "full":
+        must = nonempty
+    else:
         plus_y = y[3 * fans.plus_triangle + fans.side]
         minus_y = y[3 * fans.minus_triangle + fans.side]
-        nonempty = fans.k > 0
-        low = np.full(space.n_edges, np.inf)
         starts = fans.start[nonempty]
-        low[nonempty] = costs.lower_bound + np.minimum.reduceat(plus_y, starts) + np.minimum.reduceat(minus_y, starts)
-        skip = low >= 0.0
-    elif mode != "full":
-        raise InputError(f"unknown pricing mode {mode!r}: expected 'full' or 'bound'")
-    k2 = fans.k**2
-    bounded = int(k2[skip].sum())
+        low[nonempty] = costs.lower_bound + (np.minimum.reduceat(plus_y, starts) + np.minimum.reduceat(minus_y, starts))
+        must = nonempty & (low < max(0.0, threshold))
     found_ids, found_d = [], []
     priced = blocks = 0
-    for fan in fans.fan_blocks(np.flatnonzero(~skip), block_pairs):
-        blocks += 1
-        d = costs.fan_costs(fan)
-        finite = np.isfinite(d)
-        priced += int(finite.sum())
-        d += y[fan.plus_flag][:, :, None] + y[fan.minus_flag][:, None, :]
-        bound += float(np.minimum(d[finite], 0.0).sum())
-        if master is not None:
-            d[in_master[fan.plus][:, :, None] & in_master[fan.minus][:, None, :]] = np.inf
-        i = int(np.argmin(d))
-        if d.flat[i] < best:
-            best, argmin = float(d.flat[i]), ("quadrangle", int(fan.ids.flat[i]))
-        neg = np.flatnonzero(d < threshold)
-        if neg.size:
-            found_ids.append(fan.ids.ravel()[neg])
-            found_d.append(d.ravel()[neg])
+
+    def price(edges: np.ndarray) -> None:
+        nonlocal best, argmin, bound, priced, blocks
+        for fan in fans.fan_blocks(edges, block_pairs):
+            blocks += 1
+            d = costs.fan_costs(fan)
+            finite = np.isfinite(d)
+            priced += int(finite.sum())
+            d += y[fan.plus_flag][:, :, None] + y[fan.minus_flag][:, None, :]
+            bound += float(np.minimum(d[finite], 0.0).sum())
+            if master is not None:
+                d[in_master[fan.plus][:, :, None] & in_master[fan.minus][:, None, :]] = np.inf
+            i = int(np.argmin(d))
+            if d.flat[i] < best:
+                best, argmin = float(d.flat[i]), ("quadrangle", int(fan.ids.flat[i]))
+            neg = np.flatnonzero(d < threshold)
+            if neg.size:
+                found_ids.append(fan.ids.ravel()[neg])
+                found_d.append(d.ravel()[neg])
+
+    price(np.flatnonzero(must))
+    skip = nonempty & ~must
+    if mode == "exact":
+        # Edges whose bound is below the least reduced cost found so far may still hold the minimum.
+        later = skip & (low < best)
+        price(np.flatnonzero(later))
+        skip &= ~later
+    k2 = fans.k**2
+    bounded = int(k2[skip].sum())
+    if fans.drop_flat_folds and bounded:
+        bounded = int(fans.n_quadrangles - priced)
     ids = np.concatenate(found_ids) if found_ids else np.zeros(0, dtype=np.int64)
     dq = np.concatenate(found_d) if found_d else np.zeros(0)
     order = np.argsort(dq, kind="stable")[:limit]
-    if bounded:
+    if mode == "bound" and skip.any():
         # The skipped edges are certified by their bound: it is a lower bound of their minimum.
         best = min(best, float(low[skip].min()))
     return PricingRound(
@@ -1068,7 +1114,7 @@ def solve_colgen(
     progress: bool = False,
     tol: float = DEFAULT_TOLERANCE,
     pricing_tolerance: float = 1e-9,
-    final_pricing: Literal["full", "bound"] = "full",
+    final_pricing: Literal["exact", "full", "bound"] = "exact",
     flat_depth: int = 6,
     partners_per_leak: int = 2,
     max_rounds: int = 100_000,
@@ -1101,8 +1147,8 @@ def solve_colgen(
     """
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
-    if final_pricing not in ("full", "bound"):
-        raise InputError(f"unknown final_pricing {final_pricing!r}: expected 'full' or 'bound'")
+    if final_pricing not in ("exact", "full", "bound"):
+        raise InputError(f"unknown final_pricing {final_pricing!r}: expected 'exact', 'full' or 'bound'")
     _check_growth(flat_depth, partners_per_leak)
     from tumcheck.boundary import rhs_d
 
@@ -1266,7 +1312,8 @@ def solve_colgen(
         bound = final.lagrangian_bound
         result.message = (
             f"optimal: {rounds} rounds, region of {details['region_triangles']} triangles, {len(ids)} of "
-            f"{fans.n_quadrangles} quadrangles generated; final pricing ({final.mode}) over the whole dictionary: "
+            f"{fans.n_quadrangles} quadrangles generated; final pricing ({final.mode}) over the whole dictionary "
+            f"({final.priced} quadrangles priced, {final.bounded} certified by their edge's bound): "
             f"min reduced cost {final.min_reduced_cost:.3g} >= -{pricing_tolerance:g}, Lagrangian bound "
             f"{bound:.12g} (objective - bound = {result.objective - bound:.3g})"
         )
@@ -1614,7 +1661,7 @@ def solve_ilp_colgen(
     margin = 1e-9 * max(1.0, abs(upper)) + 1e-9
     threshold = gap + margin if np.isfinite(gap) else np.inf
     kept = price_dictionary(
-        fans, costs, lp.details["duals"], rhs, boundary.fixed_triangles, threshold=threshold, mode="full"
+        fans, costs, lp.details["duals"], rhs, boundary.fixed_triangles, threshold=threshold, mode="exact"
     )
     quads = fans.quadrangles(kept.negative_quadrangles)
     alive = _keep_supported(rhs, fans, quads, boundary.fixed_triangles)
