@@ -837,9 +837,9 @@ class _RelaxedMaster:
         narrow = source[order].astype(np.uint16) if len(rows) <= np.iinfo(np.uint16).max else source[order]
         order = order[np.argsort(narrow, kind="stable")]
         source, partner, cost = source[order], partner[order], cost[order]
-        rank = np.arange(len(source)) - np.searchsorted(source, source)
-        keep = rank < 8
         counts = np.bincount(source, minlength=len(rows))
+        rank = np.arange(len(source)) - (np.cumsum(counts) - counts)[source]
+        keep = rank < 8
         self.candidates.data[rows] = -1
         self.candidate_cost.data[rows] = np.inf
         self.candidates.data[rows[source[keep]], rank[keep]] = partner[keep]
