@@ -42,14 +42,14 @@ from tumcheck.lattice import TriangleSpace
 from tumcheck.matrices import LabelledMatrix, SubDictionary, constraint_matrix_b, constraint_matrix_d, subdictionary_d
 from tumcheck.verdict import Submatrix, TUVerdict
 from tumcheck.walks import (
+    Deadline,
     DHole,
     WalkGraph,
-    _Deadline,
-    _walk_holes,
     b_hole_search,
     find_odd_holes,
     general_lower_bound,
     odd_hole_search,
+    smallest_hole_from,
     twisted_walk_types,
 )
 
@@ -234,7 +234,7 @@ def reconstruct_fig4(
     graph = WalkGraph.build(sub)
     if not graph.has_odd_closed_walk():
         return None
-    deadline = _Deadline(time_limit)
+    deadline = Deadline(time_limit)
     te = space.triangle_edges
     patterns = []
     for _, t1, t5, t9 in fans(space):
@@ -259,7 +259,7 @@ def reconstruct_fig4(
     while bound <= ceiling:
         for fan, fan_edges, prefix in patterns:
             start = 3 * prefix[0][0] + prefix[0][1]
-            hole = _walk_holes(graph, start, bound, deadline, prefix=prefix, canonical=False)
+            hole = smallest_hole_from(graph, start, bound, deadline, prefix=prefix, canonical=False)
             if hole is not None:
                 labels, edge_labels = _name_configuration(space, hole, fan, fan_edges)
                 return Fig4Configuration(space, drop_flat_folds, hole, fan, fan_edges, labels, edge_labels)
@@ -580,10 +580,10 @@ def smallest_subdictionary(space: TriangleSpace, *, drop_flat_folds: bool = Fals
     graph = WalkGraph.build(sub)
     bound = general_lower_bound(drop_flat_folds)
     best = None
-    deadline = _Deadline(None)
+    deadline = Deadline(None)
     while best is None and bound <= min(sub.matrix.shape):
         for start in graph.flags.tolist():
-            hole = _walk_holes(graph, int(start), bound, deadline)
+            hole = smallest_hole_from(graph, int(start), bound, deadline)
             if hole is not None and (best is None or len(hole.subdictionary) < len(best.subdictionary)):
                 best = hole
         bound += 2

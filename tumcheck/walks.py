@@ -87,6 +87,8 @@ __all__ = [
     "DHole",
     "odd_hole_search",
     "find_odd_holes",
+    "smallest_hole_from",
+    "Deadline",
     "general_lower_bound",
     "b_hole_search",
     "twisted_walk_types",
@@ -342,7 +344,9 @@ def _hole_from_walk(graph: WalkGraph, walk, connectors) -> DHole:
     return DHole(space, drop, [tuple(w) for w in walk], connectors, rows, cols)
 
 
-class _Deadline:
+class Deadline:
+    """A wall-clock limit shared by the searches of one call (``None``: no limit); ``expired`` sticks."""
+
     def __init__(self, time_limit: float | None):
         self.end = None if time_limit is None else time.monotonic() + time_limit
         self.expired = False
@@ -353,11 +357,11 @@ class _Deadline:
         return self.expired
 
 
-def _walk_holes(
+def smallest_hole_from(
     graph: WalkGraph,
     start: int,
     bound: int,
-    deadline: _Deadline,
+    deadline: Deadline,
     prefix: Sequence[tuple[int, int, int]] = (),
     canonical: bool = True,
     stats: dict | None = None,
@@ -451,7 +455,7 @@ def find_odd_holes(
     ``stats["searched_up_to"]`` is the largest bound searched completely.
     """
     stats = stats if stats is not None else {}
-    deadline = _Deadline(time_limit)
+    deadline = Deadline(time_limit)
     candidates = [int(f) for f in (graph.flags if starts is None else starts)]
     largest = min(graph.sub.matrix.shape)
     ceiling = largest if max_size is None else min(max_size, largest)
@@ -460,7 +464,7 @@ def find_odd_holes(
     stats["searched_up_to"] = bound - 2
     while bound <= ceiling:
         for start in candidates:
-            hole = _walk_holes(graph, start, bound, deadline, stats=stats)
+            hole = smallest_hole_from(graph, start, bound, deadline, stats=stats)
             if hole is not None:
                 return hole  # every bound below was searched completely: size == bound
             if deadline.expired:
@@ -716,7 +720,7 @@ class _BWalkGraph:
         return bool(np.any(label[0::2] == label[1::2]))
 
 
-def _b_cycles(graph: _BWalkGraph, start: int, bound: int, deadline: _Deadline, stats: dict):
+def _b_cycles(graph: _BWalkGraph, start: int, bound: int, deadline: Deadline, stats: dict):
     """Smallest unbalanced hole of B of size <= bound whose smallest triangle is entered through state ``start``."""
     space = graph.space
     te = space.triangle_edges
@@ -814,7 +818,7 @@ def b_hole_search(space: TriangleSpace, *, max_size: int | None = None, time_lim
             stats=stats,
             message="TU: no twisted closed walk of triangles",
         )
-    deadline = _Deadline(time_limit)
+    deadline = Deadline(time_limit)
     largest = min(space.n_edges, space.n_triangles)  # no square submatrix of B (up to parallel columns) is larger
     ceiling = largest if max_size is None else min(max_size, largest)
     bound = 5
