@@ -79,21 +79,23 @@ on nearly flat ones, which absorb only ``w_q``), and unused triangles
 sheets until enough weight has absorbed it.  In ``(6, 6, 2)`` with the square
 in a corner, the optimum uses 54 triangles, while the region holds 18,577:
 half of them outside the square's footprint, 54 % oblique.
-``bench/bench_colgen.py --ladder`` measures both ladders; on the 4 x 4 square
-with conormal ``up`` the region is 3,855 triangles in ``(4, 4, 2)`` at
-``max_edge_sq`` 9 (1.8 million quadrangles) and 15,164 at ``max_edge_sq`` 24
-(12.6 million), where the full model's simplex is 22 times slower; but in a
-``(6, 6, 2)`` box at ``max_edge_sq`` 9 it is 18,577 triangles, and HiGHS on
-the full model is only 1.5 times slower.  With the
+``bench/bench_colgen.py --ladder`` measures both ladders (README, performance
+table); on the 4 x 4 square with conormal ``up`` the region is 3,855 triangles
+in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million quadrangles) and 16,820 at
+``max_edge_sq`` 24 (12.6 million), where the full model's simplex is 18 times
+slower; but in a ``(6, 6, 2)`` box at ``max_edge_sq`` 9 it is 20,539
+triangles, and HiGHS on the full model is only 2.2 times slower.  With the
 area energy alone (all quadrangle costs 0) every frontier column is free and
 the whole dictionary is generated.
 
 The flat continuations are what floods the sheets: with ``flat_depth=0`` (and
 ``partners_per_leak=4`` against the extra rounds) the region of that
-``(6, 6, 2)`` box stays at 5,409 triangles (2,442 of them carry a nonzero
-dual at the end; 4,226 do with the defaults), and the solve is about 3 times
-faster.  In the ``(4, 4, 2)`` box, where the sheets are short, the extra
-rounds (31 against 8) make it slower, so the defaults stay.
+``(6, 6, 2)`` box stays at 5,590 triangles (about 2,400 of them carry a
+nonzero dual at the end; about 4,200 do with the defaults), and the solve is
+2.6 times faster; along the boxes ``(4, 4, 2)``, ``(5, 5, 2)``, ``(6, 6, 2)``
+its ratio to HiGHS grows (3.7x, 4.3x, 5.5x) where the default's falls (5x,
+3.5x, 2.2x).  In the ``(4, 4, 2)`` box, where the sheets are short, the extra
+rounds (32 against 8) make it slower, so the defaults stay.
 
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of
