@@ -77,8 +77,9 @@ along the surface carry duals of both signs; a negative ``y_a`` forces
 on nearly flat ones, which absorb only ``w_q``), and unused triangles
 (``y_1 + y_2 + y_3 <= c_T``) pass the demand on across flat and nearly flat
 sheets until enough weight has absorbed it.  In ``(6, 6, 2)`` with the square
-in a corner, the optimum uses 54 triangles, while the region holds 18,577:
-half of them outside the square's footprint, 54 % oblique.
+in a corner, the optimum uses 54 triangles, while the region held 18,577
+(before dominated quadrangles left the master; 20,539 now): half of them
+outside the square's footprint, 54 % oblique.
 ``bench/bench_colgen.py --ladder`` measures both ladders (README, performance
 table); on the 4 x 4 square with conormal ``up`` the region is 3,855 triangles
 in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million quadrangles) and 16,820 at
