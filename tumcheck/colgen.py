@@ -673,10 +673,8 @@ def price_dictionary(
         later = skip & (low < best)
         price(np.flatnonzero(later))
         skip &= ~later
-    k2 = fans.k**2
-    bounded = int(k2[skip].sum())
-    if fans.drop_flat_folds and bounded:
-        bounded = int(fans.n_quadrangles - priced)
+    # Every quadrangle is either priced or on a skipped edge (n_quadrangles is cached on the fans).
+    bounded = int(fans.n_quadrangles - priced) if skip.any() else 0
     ids = np.concatenate(found_ids) if found_ids else np.zeros(0, dtype=np.int64)
     dq = np.concatenate(found_d) if found_d else np.zeros(0)
     order = np.argsort(dq, kind="stable")[:limit]
