@@ -26,7 +26,7 @@ Usage::
     python bench/bench_colgen.py --repeats 5       # the same, best of 5 fresh runs per solver
     python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
     python bench/bench_colgen.py --scaled          # plus box and square growing together (about 8 minutes)
-    python bench/bench_colgen.py --box --flat-depth 0 --partners-per-leak 4   # the 4 x 4 square in larger boxes
+    python bench/bench_colgen.py --box --flat-depth 0 --partners-per-leak 4   # the 4 x 4 square in boxes up to (8,8,2)
     python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
 """
 
@@ -50,6 +50,13 @@ LADDER = [
     ((4, 4, 2), 24, "rect:4x4", "up"),
     ((5, 5, 2), 9, "rect:4x4", "up"),
     ((6, 6, 2), 9, "rect:4x4", "up"),
+]
+# The same square in ever wider boxes (``--box``): with growth (0, 4) the region stops growing with the box.
+BOX = [
+    ((5, 5, 2), 9, "rect:4x4", "up"),
+    ((6, 6, 2), 9, "rect:4x4", "up"),
+    ((7, 7, 2), 9, "rect:4x4", "up"),
+    ((8, 8, 2), 9, "rect:4x4", "up"),
 ]
 # Box and boundary growing together: the square fills the box's footprint.
 SCALED = [
@@ -323,9 +330,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
     parser.add_argument("--scaled", action="store_true", help="also a ladder where box and square grow together")
-    parser.add_argument(
-        "--box", action="store_true", help="also the box rungs of the ladder alone (the 4 x 4 square in larger boxes)"
-    )
+    parser.add_argument("--box", action="store_true", help="also the 4 x 4 square in boxes (5,5,2) to (8,8,2)")
     parser.add_argument("--flat-depth", type=int, default=6, help="colgen's flat continuation depth (default 6)")
     parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
@@ -369,7 +374,7 @@ def main(argv=None) -> int:
             report["ladder"] = [compare(*rung, **options) for rung in LADDER]
             print_ladder("ladder", [report["default"]] + report["ladder"])
         elif args.box:
-            report["box"] = [compare(*rung, **options) for rung in LADDER if rung[0] != DEFAULT[0]]
+            report["box"] = [compare(*rung, **options) for rung in BOX]
             print_ladder("box ladder", [report["default"]] + report["box"])
         if args.scaled:
             report["scaled"] = [compare(*rung, **options) for rung in SCALED]

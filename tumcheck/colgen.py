@@ -93,10 +93,14 @@ The flat continuations are what floods the sheets: with ``flat_depth=0`` (and
 ``partners_per_leak=4`` against the extra rounds) the region of that
 ``(6, 6, 2)`` box stays at 5,590 triangles (about 2,400 of them carry a
 nonzero dual at the end; about 4,200 do with the defaults), and the solve is
-2.6 times faster; along the boxes ``(4, 4, 2)``, ``(5, 5, 2)``, ``(6, 6, 2)``
-its ratio to HiGHS grows (3.7x, 4.3x, 5.5x) where the default's falls (5x,
-3.5x, 2.2x).  In the ``(4, 4, 2)`` box, where the sheets are short, the extra
-rounds (32 against 8) make it slower, so the defaults stay.
+2.6 times faster.  With that growth the region stops growing with the box:
+2,150 / 4,115 / 5,590 / 5,618 / 5,665 triangles from ``(4, 4, 2)`` to
+``(8, 8, 2)``, so its ratio to HiGHS grows (4.1x to 8.3x, README) where the
+default's falls (5x, 3.5x, 2.2x).  In the ``(4, 4, 2)`` box, where the sheets
+are short, the extra rounds (32 against 8; each HiGHS re-solve costs about
+0.5 microseconds per master column even when nothing changed) make it slower,
+and along ``max_edge_sq`` too (1.00 s against 0.88 s at 12, 2.09 s against
+1.52 s at 16), so the defaults stay.
 
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of
