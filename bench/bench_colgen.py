@@ -28,6 +28,7 @@ Usage::
     python bench/bench_colgen.py --scaled          # plus box and square growing together (about 8 minutes)
     python bench/bench_colgen.py --box --flat-depth 0 --partners-per-leak 4   # the 4 x 4 square in boxes up to (8,8,2)
     python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
+    python bench/bench_colgen.py --growth-sweep    # colgen alone: six growth settings on five instances
 """
 
 from __future__ import annotations
@@ -64,6 +65,15 @@ SCALED = [
     ((6, 6, 2), 9, "rect:6x6", "up"),
     ((8, 8, 2), 9, "rect:8x8", "up"),
 ]
+# The growth sweep (``--growth-sweep``): colgen alone, every setting on every instance.
+SWEEP_INSTANCES = [
+    DEFAULT,
+    ((4, 4, 2), 16, "rect:4x4", "up"),
+    ((5, 5, 2), 9, "rect:4x4", "up"),
+    ((6, 6, 2), 9, "rect:4x4", "up"),
+    ((6, 6, 2), 9, "rect:6x6", "up"),
+]
+SWEEP_GROWTHS = [(6, 2), (3, 2), (2, 6), (1, 4), (0, 4), (0, 8)]
 # The flat optimum keeps the region small; with conormal "up" the region of a box this tall grows too
 # large (see the module docstring of tumcheck.colgen and the report).
 BEYOND_MEMORY = ((4, 4, 16), 36, "rect:4x4", "inward", "willmore+area")
@@ -284,6 +294,43 @@ def print_ladder(title: str, rows: list[dict]) -> None:
         print(f"  {row['instance']}: {colgen.get('n_cols')} columns, colgen {colgen.get('total', 0):.2f} s, {shown}")
 
 
+def growth_sweep(repeats: int = 1, timeout=None) -> dict:
+    """Colgen alone under each growth setting on each instance (fresh processes, best of ``repeats``).
+
+    Prints a table of seconds (rounds, region) and, per setting, how often it is the fastest and how
+    far it falls behind the fastest setting of an instance: the measure behind the choice of defaults.
+    """
+    times: dict = {}
+    print("\ngrowth sweep: colgen total seconds (rounds, region triangles), best of", max(1, repeats))
+    header = "  growth   " + "".join(f"{f'{tuple(i[0])} m{i[1]} {i[2]}':>28}" for i in SWEEP_INSTANCES)
+    print(header)
+    for growth in SWEEP_GROWTHS:
+        cells = []
+        for instance in SWEEP_INSTANCES:
+            r = best_of(
+                repeats,
+                lambda instance=instance, growth=growth: in_fresh_process(
+                    with_cpu, run_colgen, *instance, "exact", None, "willmore", *growth, timeout=timeout
+                ),
+            )
+            ok = r.get("status") == "optimal"
+            times[(growth, instance)] = r["total"] if ok else float("inf")
+            cells.append(f"{r['total']:.2f} s ({r['rounds']}, {r['region']})" if ok else r.get("status", "failed"))
+        print(f"  {str(growth):<9}" + "".join(f"{c:>28}" for c in cells), flush=True)
+    best = {i: min(times[(g, i)] for g in SWEEP_GROWTHS) for i in SWEEP_INSTANCES}
+    summary = []
+    for growth in SWEEP_GROWTHS:
+        slowdown = [times[(growth, i)] / best[i] for i in SWEEP_INSTANCES]
+        wins = sum(1 for i in SWEEP_INSTANCES if times[(growth, i)] == best[i])
+        summary.append({"growth": list(growth), "fastest_on": wins, "worst_slowdown": max(slowdown)})
+        print(f"  {str(growth):<9} fastest on {wins} of {len(SWEEP_INSTANCES)}; at worst {max(slowdown):.2f}x the best")
+    return {
+        "instances": [list(map(str, i)) for i in SWEEP_INSTANCES],
+        "times": {f"{g} {i}": t for (g, i), t in times.items()},
+        "summary": summary,
+    }
+
+
 def ilp_comparison() -> list[dict]:
     """The ILP pipeline against HiGHS branch and cut on the full model, for the certified fractional instances."""
     from tumcheck.colgen import solve_ilp_colgen
@@ -334,6 +381,9 @@ def main(argv=None) -> int:
     parser.add_argument("--flat-depth", type=int, default=6, help="colgen's flat continuation depth (default 6)")
     parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
+    parser.add_argument(
+        "--growth-sweep", action="store_true", help="only colgen, under six growth settings on five instances"
+    )
     parser.add_argument("--beyond-memory", action="store_true", help="only the space whose full D exceeds memory")
     parser.add_argument("--final-pricing", choices=["exact", "full", "bound"], default="exact")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per solver and instance")
@@ -344,7 +394,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     growth = (args.flat_depth, args.partners_per_leak)
     report: dict = {"growth": list(growth)}
-    if args.beyond_memory:
+    if args.growth_sweep:
+        report["growth_sweep"] = growth_sweep(args.repeats, args.timeout)
+    elif args.beyond_memory:
         from tumcheck.colgen import full_d_bytes
         from tumcheck.lattice import TriangleSpace
 
