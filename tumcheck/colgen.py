@@ -1039,6 +1039,13 @@ class _RelaxedMaster:
         sol = self.highs.getSolution()
         return np.asarray(sol.col_value), np.asarray(sol.row_dual)
 
+    def primal(self) -> np.ndarray:
+        """The column values alone: each access to a HiGHS solution vector copies it into a Python list."""
+        return np.asarray(self.highs.getSolution().col_value)
+
+    def duals(self) -> np.ndarray:
+        return np.asarray(self.highs.getSolution().row_dual)
+
     def used_frontier(self, x: np.ndarray, tolerance: float) -> np.ndarray:
         """Rows whose frontier column carries ``x > tolerance``."""
         cols = self.frontier_col.view
@@ -1198,7 +1205,7 @@ def solve_colgen(
                 elif status == "time_limit":
                     message = f"time limit of {time_limit:g} s reached in round {rounds}"
                 break
-            x, y = master.solution()
+            x = master.primal()
             t0 = time.perf_counter()
             used = master.used_frontier(x, pricing_tolerance)
             price_time += time.perf_counter() - t0
@@ -1226,7 +1233,7 @@ def solve_colgen(
             # The region's quadrangles left out as dominated are priced here: the final round below
             # skips every quadrangle between region triangles.
             t0 = time.perf_counter()
-            duals = master.full_duals(y)
+            duals = master.full_duals(master.duals())
             pool_min, pool_argmin = master.price_pool(duals, -pricing_tolerance)
             price_time += time.perf_counter() - t0
             if pool_min < -pricing_tolerance:
