@@ -160,8 +160,10 @@ __all__ = [
 # canonical direction of its sides 0, 1, 2 (a->b, b->c, c->a); as in lattice.
 _POSITIVE_SIDE_SIGNS = np.array([1, 1, -1], dtype=np.int64)
 _DEFAULT_BLOCK_PAIRS = 1 << 16
-# Each region flag keeps its 8 cheapest outside partners (the candidate lists), so at most 8 join per leak.
-MAX_PARTNERS_PER_LEAK = 8
+# Each region flag keeps its _CANDIDATES cheapest outside partners (the candidate lists), so at most that
+# many join per leak.
+_CANDIDATES = 8
+MAX_PARTNERS_PER_LEAK = _CANDIDATES
 
 
 # ===================================================================== fans
@@ -749,7 +751,7 @@ class _RelaxedMaster:
     ):
         self.fans, self.costs, self.rhs, self.fixed = fans, costs, rhs, fixed
         self.flat_depth = int(flat_depth)
-        self.partners_per_leak = int(partners_per_leak)  # 1..8, checked by solve_colgen
+        self.partners_per_leak = int(partners_per_leak)  # 1..MAX_PARTNERS_PER_LEAK, checked by solve_colgen
         space = fans.space
         self.highs = new_highs()
         for option, value in (
@@ -765,8 +767,8 @@ class _RelaxedMaster:
         self.row_flag = _Grow(np.int64)
         self.frontier_col = _Grow(np.int64, fill=-1)
         self.frontier_tri = _Grow(np.int64, fill=-1)
-        self.candidates = _Grow(np.int64, width=8, fill=-1)
-        self.candidate_cost = _Grow(np.float64, width=8, fill=np.inf)
+        self.candidates = _Grow(np.int64, width=_CANDIDATES, fill=-1)
+        self.candidate_cost = _Grow(np.float64, width=_CANDIDATES, fill=np.inf)
         self.candidate_pointer = _Grow(np.int64)
         self.candidates_complete = _Grow(bool)
         self.col_kind = _Grow(np.int8)
@@ -819,9 +821,9 @@ class _RelaxedMaster:
             zeros = np.zeros(len(old))
             self.highs.changeColsBounds(len(old), old.astype(np.int32), zeros, zeros)
         pointer = self.candidate_pointer.data[rows]
-        tri = self.candidates.data[rows, np.minimum(pointer, 7)]
-        cost = self.candidate_cost.data[rows, np.minimum(pointer, 7)]
-        live = (pointer < 8) & (tri >= 0)
+        tri = self.candidates.data[rows, np.minimum(pointer, _CANDIDATES - 1)]
+        cost = self.candidate_cost.data[rows, np.minimum(pointer, _CANDIDATES - 1)]
+        live = (pointer < _CANDIDATES) & (tri >= 0)
         self.frontier_col.data[rows] = -1
         self.frontier_tri.data[rows] = np.where(live, tri, -1)
         self.frontier_cost.data[rows] = np.where(live, cost, np.inf)
@@ -833,7 +835,10 @@ class _RelaxedMaster:
         self.frontier_col.data[rows_live] = cols
 
     def _fill_candidates(self, rows: np.ndarray, pairs: PairBlock, partner: np.ndarray, cost: np.ndarray) -> None:
-        """Store the 8 cheapest partners outside the region of each row (``pairs.source`` indexes ``rows``)."""
+        """Store the ``_CANDIDATES`` cheapest partners outside the region of each row.
+
+        ``pairs.source`` indexes ``rows``.
+        """
         outside = ~self.in_region[partner]
         source, partner, cost = pairs.source[outside], partner[outside], cost[outside]
         # By source, then cost (ties in any fixed order): a quicksort on cost, then a stable sort on source,
@@ -844,26 +849,26 @@ class _RelaxedMaster:
         source, partner, cost = source[order], partner[order], cost[order]
         counts = np.bincount(source, minlength=len(rows))
         rank = np.arange(len(source)) - (np.cumsum(counts) - counts)[source]
-        keep = rank < 8
+        keep = rank < _CANDIDATES
         self.candidates.data[rows] = -1
         self.candidate_cost.data[rows] = np.inf
         self.candidates.data[rows[source[keep]], rank[keep]] = partner[keep]
         self.candidate_cost.data[rows[source[keep]], rank[keep]] = cost[keep]
         self.candidate_pointer.data[rows] = 0
-        self.candidates_complete.data[rows] = counts <= 8
+        self.candidates_complete.data[rows] = counts <= _CANDIDATES
 
     def _advance(self, rows: np.ndarray) -> None:
         """Move the candidate pointers of ``rows`` past partners that joined the region."""
         active = rows
         while len(active):
             pointer = self.candidate_pointer.data[active]
-            tri = self.candidates.data[active, np.minimum(pointer, 7)]
-            inside = (pointer < 8) & (tri >= 0) & self.in_region[np.maximum(tri, 0)]
+            tri = self.candidates.data[active, np.minimum(pointer, _CANDIDATES - 1)]
+            inside = (pointer < _CANDIDATES) & (tri >= 0) & self.in_region[np.maximum(tri, 0)]
             self.candidate_pointer.data[active[inside]] += 1
             active = active[inside]
         # Lists run dry while more partners exist: enumerate those rows again.
         pointer = self.candidate_pointer.data[rows]
-        refill = rows[(pointer >= 8) & ~self.candidates_complete.data[rows]]
+        refill = rows[(pointer >= _CANDIDATES) & ~self.candidates_complete.data[rows]]
         if len(refill):
             flags = self.row_flag.data[refill]
             pairs = self.fans.partners(flags)
@@ -906,8 +911,8 @@ class _RelaxedMaster:
         for grow in (self.frontier_col, self.frontier_tri, self.candidate_pointer):
             grow.extend(np.full(len(new_flags), -1 if grow is not self.candidate_pointer else 0))
         self.frontier_cost.extend(np.full(len(new_flags), np.inf))
-        self.candidates.extend(np.full((len(new_flags), 8), -1))
-        self.candidate_cost.extend(np.full((len(new_flags), 8), np.inf))
+        self.candidates.extend(np.full((len(new_flags), _CANDIDATES), -1))
+        self.candidate_cost.extend(np.full((len(new_flags), _CANDIDATES), np.inf))
         self.candidates_complete.extend(np.zeros(len(new_flags), dtype=bool))
         rhs = self.rhs[new_flags].astype(np.float64)
         empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
@@ -1016,7 +1021,8 @@ class _RelaxedMaster:
         saves rounds: each HiGHS re-solve costs about 10 ms even when nothing changes.
         """
         pointer = self.candidate_pointer.data[rows]
-        picks = [self.candidates.data[rows, np.minimum(pointer + i, 7)] for i in range(self.partners_per_leak)]
+        last = _CANDIDATES - 1
+        picks = [self.candidates.data[rows, np.minimum(pointer + i, last)] for i in range(self.partners_per_leak)]
         triangles = np.concatenate(picks)
         return self.add_triangles(triangles[triangles >= 0])
 
@@ -1034,10 +1040,6 @@ class _RelaxedMaster:
         self.simplex_iterations += int(self.highs.getInfo().simplex_iteration_count)
         status = self.highs.getModelStatus()
         return _MODEL_STATUS.get(status.name, "error"), self.highs.modelStatusToString(status)
-
-    def solution(self) -> tuple[np.ndarray, np.ndarray]:
-        sol = self.highs.getSolution()
-        return np.asarray(sol.col_value), np.asarray(sol.row_dual)
 
     def primal(self) -> np.ndarray:
         """The column values alone: each access to a HiGHS solution vector copies it into a Python list."""
@@ -1205,9 +1207,9 @@ def solve_colgen(
                 elif status == "time_limit":
                     message = f"time limit of {time_limit:g} s reached in round {rounds}"
                 break
-            x = master.primal()
+            x_master = master.primal()
             t0 = time.perf_counter()
-            used = master.used_frontier(x, pricing_tolerance)
+            used = master.used_frontier(x_master, pricing_tolerance)
             price_time += time.perf_counter() - t0
             history.append(
                 {
@@ -1308,12 +1310,12 @@ def solve_colgen(
     if status == "infeasible":
         result.infeasibility = message
     if status == "optimal":
-        x_master, y = master.solution()
+        # The last round's primal point and full duals: the master has not changed since.
         x = np.zeros(model.n_cols)
         tri_cols = np.flatnonzero(kind == _KIND_TRIANGLE)
         x[ref[tri_cols]] = x_master[tri_cols]
         x[space.n_oriented :] = x_master[quad_cols]
-        details["duals"] = master.full_duals(y)
+        details["duals"] = duals
         t0 = time.perf_counter()
         result.x = x
         result.objective = float(model.cost @ x)
