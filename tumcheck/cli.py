@@ -143,7 +143,7 @@ def _add_sweep(sub) -> None:
     phase.add_argument("--cmr-time-limit", type=float, default=30.0, help="seconds per CMR run (default 30)")
     _add_sweep_options(phase)
     hunt = kinds.add_parser("hunt", help="the fractional-vertex hunt: one LP per task")
-    hunt.add_argument("--level", choices=["small", "default", "large"], default="small", help="triangle spaces")
+    hunt.add_argument("--level", choices=["small", "default", "large", "huge"], default="small", help="triangle spaces")
     hunt.add_argument("--seeds", type=int, default=4, help="perturbation seeds per grid point")
     hunt.add_argument("--base-seed", type=int, default=0, help="the seeds are BASE .. BASE + SEEDS - 1")
     hunt.add_argument(

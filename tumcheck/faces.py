@@ -61,7 +61,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from tumcheck.errors import InputError
+from tumcheck.exact_simplex import exact_primal_simplex
 from tumcheck.solve import (
+    BASIS_BASIC,
     Model,
     SolveResult,
     check_integrality,
@@ -446,15 +448,42 @@ def restrict_to_face(model: Model, free: np.ndarray, fixed_values: dict[int, Fra
     return Model(PlainMatrix(matrix), rhs, np.zeros(len(free)), np.zeros(0, dtype=np.int64), "face", "direction")
 
 
-def _highs_for_face(reduced: Model):
-    """HiGHS with the face's LP loaded (costs 0) and solved once, so that the direction LPs start warm."""
-    highs = new_highs(False)
-    load_model(highs, reduced)
-    highs.setOptionValue("presolve", "off")
-    highs.setOptionValue("solver", "simplex")
-    highs.setOptionValue("simplex_strategy", 4)  # primal simplex: a cost change keeps the basis primal feasible
+def _highs_for_face(reduced: Model, basis=None):
+    """HiGHS with the face's LP loaded (costs 0) and solved once, so that the direction LPs start warm.
+
+    ``basis`` (column and row status codes of the face's LP), when given, is
+    the optimal basis of the whole LP restricted to the face: a feasible
+    basis of the face's LP, so this first solve needs no phase 1.
+    """
+    if basis is not None:
+        highs = _highs_with_basis(reduced, basis)
+    else:
+        highs = new_highs(False)
+        load_model(highs, reduced)
+        highs.setOptionValue("presolve", "off")
+        highs.setOptionValue("solver", "simplex")
+        highs.setOptionValue("simplex_strategy", 4)  # primal simplex: a cost change keeps the basis primal feasible
     highs.run()
     return highs
+
+
+def _face_basis(model: Model, basis, free: np.ndarray):
+    """The LP's optimal basis restricted to the face's LP (:func:`restrict_to_face`), or ``None`` if it is not one.
+
+    The basic columns of an optimal basis have reduced cost 0, so they are
+    free columns, and they touch only rows the free columns touch.  When the
+    free basic columns and the basic slacks of those rows number exactly the
+    face's rows, they form a basis of the face's LP (the whole basis matrix is
+    block triangular with them as one block) at the same point.
+    """
+    if basis is None:
+        return None
+    col_status, row_status = basis
+    rows = np.unique(sp.csc_array(model.matrix.matrix)[:, free].indices) if len(free) else np.zeros(0, np.int64)
+    face_cols, face_rows = col_status[free], row_status[rows]
+    if int((face_cols == BASIS_BASIC).sum() + (face_rows == BASIS_BASIC).sum()) != len(rows):
+        return None
+    return face_cols.copy(), face_rows.copy()
 
 
 def _highs_with_basis(model: Model, basis):
@@ -546,44 +575,6 @@ def _directions(free: np.ndarray, n_random: int, coordinate: bool, seed: int):
         yield f"random{k}", free, rng.standard_normal(len(free))
 
 
-MAX_REPAIRS = 5
-
-
-def _repair_basis(model: Model, basis, d: Sequence[Fraction]):
-    """One repair of a basis that floating point thinks optimal but exact arithmetic does not.
-
-    The nonbasic columns whose exact reduced cost has the wrong sign (``< 0``
-    at the lower bound, ``> 0`` at the upper) get their float cost moved by
-    ``1e-7`` in that direction, HiGHS re-optimizes from the basis, the true
-    costs are restored and HiGHS re-optimizes again.  Returns the new
-    ``(basis, x)`` (to be checked exactly by the caller) or ``None``.
-    """
-    col_status = basis[0]
-    lower, upper = model.lower, model.upper
-    wrong = [
-        j
-        for j, dj in enumerate(d)
-        if lower[j] < upper[j] and ((dj < 0 and col_status[j] == 0) or (dj > 0 and col_status[j] == 2))
-    ]
-    if not wrong:
-        return None
-    idx = np.asarray(wrong, dtype=np.int32)
-    push = np.array([-1e-7 if d[j] < 0 else 1e-7 for j in wrong])
-    highs = _highs_with_basis(model, basis)
-    highs.changeColsCost(idx.size, idx, model.cost[idx] + push)
-    highs.run()
-    highs.changeColsCost(idx.size, idx, model.cost[idx])
-    highs.run()
-    if highs.getModelStatus().name != "kOptimal":
-        return None
-    new = highs.getBasis()
-    codes = (
-        np.array([int(c) for c in new.col_status], dtype=np.int8),
-        np.array([int(c) for c in new.row_status], dtype=np.int8),
-    )
-    return codes, np.asarray(highs.getSolution().col_value, dtype=np.float64)
-
-
 def _attained(vertices: dict, j: int, weight: float, model: Model) -> bool:
     """Whether a known vertex has ``x_j`` at the bound that minimizing ``weight * x_j`` moves toward."""
     target = Fraction(int(model.lower[j] if weight > 0 else model.upper[j]))
@@ -601,6 +592,7 @@ def explore_face(
     max_lps: int | None = None,
     progress: bool = False,
     time_limit: float | None = None,
+    dual_only: bool = False,
 ) -> FaceResult:
     """Explore the optimal face of an LP answer (see the module docstring).
 
@@ -611,7 +603,10 @@ def explore_face(
     ``max_lps`` caps the number of direction LPs, ``time_limit`` their time.
     The face is enumerated completely instead when at most
     ``enumeration_limit`` subsets have to be tried.  ``progress``: a tqdm bar
-    over the direction LPs on stderr.  Bad input raises
+    over the direction LPs on stderr.  ``dual_only`` stops once the
+    starting vertex is proved optimal by an exact dual (``method`` ``"dual"``,
+    ``vertices`` the starting vertex alone, ``free`` the columns of zero
+    reduced cost).  Bad input raises
     :class:`~tumcheck.errors.InputError` with the reason.
     """
     _check_input(result)
@@ -624,42 +619,59 @@ def explore_face(
     basis, x_float = result.basis, result.x
     report = result.integrality if result.integrality is not None else check_integrality(model, x_float)
     n = model.n_cols
-    repairs = 0
-    while True:
-        try:
-            y = exact_duals(model, basis, cost)
-        except ValueError as exc:
-            raise InputError(f"the basis cannot give exact duals: {exc}") from None
-        d = reduced_costs(model, cost, y)
-        bound = lagrangian_bound(model, y, d)
-        empty = FaceResult(
-            False, "", "none", None, y, np.zeros(0, dtype=np.int64), n, None, [], 0, model, cost, timings
-        )
-        if not report.vertex_proved:
-            empty.message = f"the LP answer is not an exact vertex: {report.message}"
-            timings["duals"] = time.perf_counter() - start
-            return empty
-        start_vertex = report.exact_vector(x_float)
-        start_objective = sum((cost[j] * v for j, v in start_vertex.items()), Fraction(0))
-        if start_objective == bound:
-            break
-        repaired = None if repairs >= MAX_REPAIRS else _repair_basis(model, basis, d)
-        if repaired is None:
+    pivots = 0
+    try:
+        y = exact_duals(model, basis, cost)
+    except ValueError as exc:
+        raise InputError(f"the basis cannot give exact duals: {exc}") from None
+    d = reduced_costs(model, cost, y)
+    bound = lagrangian_bound(model, y, d)
+    empty = FaceResult(False, "", "none", None, y, np.zeros(0, dtype=np.int64), n, None, [], 0, model, cost, timings)
+    if not report.vertex_proved:
+        empty.message = f"the LP answer is not an exact vertex: {report.message}"
+        timings["duals"] = time.perf_counter() - start
+        return empty
+    start_vertex = report.exact_vector(x_float)
+    start_objective = sum((cost[j] * v for j, v in start_vertex.items()), Fraction(0))
+    if start_objective != bound:
+        # A float tie broken the wrong way: finish the simplex method in rationals from this basis.
+        polished = exact_primal_simplex(model, basis, cost)
+        pivots = polished.pivots
+        if not polished.optimal:
             empty.message = (
-                f"the basis is not exactly optimal for the exact costs: c.x* - L(y) = "
-                f"{float(start_objective - bound):.3g} after {repairs} repairs (a float tie broken the wrong way); "
+                f"the basis is not exactly optimal for the exact costs (c.x* - L(y) = "
+                f"{float(start_objective - bound):.3g}) and the exact simplex did not finish: {polished.message}; "
                 "the optimal face is not determined"
             )
             timings["duals"] = time.perf_counter() - start
             return empty
-        basis, x_float = repaired
+        basis, y = polished.basis, polished.y
+        x_float = np.zeros(n)
+        for j, v in polished.x.items():
+            x_float[j] = float(v)
         report = check_integrality(model, x_float)
-        repairs += 1
+        d = reduced_costs(model, cost, y)
+        bound = lagrangian_bound(model, y, d)
+        start_vertex = report.exact_vector(x_float) if report.vertex_proved else {}
+        start_objective = sum((cost[j] * v for j, v in start_vertex.items()), Fraction(0))
+        if not report.vertex_proved or start_vertex != polished.x or start_objective != bound:
+            empty.message = f"the exact simplex's vertex did not pass the exact checks: {report.message}"
+            timings["duals"] = time.perf_counter() - start
+            return empty
     timings["duals"] = time.perf_counter() - start
     lower, upper = model.lower, model.upper
     nonzero = np.array([dj != 0 for dj in d], dtype=bool)
     free = np.flatnonzero(~nonzero & (lower < upper))
     fixed_cols = np.flatnonzero(nonzero | (lower >= upper))
+    if dual_only:
+        message = "starting vertex optimal exactly (c.x* = L(y) in rationals); the face's vertices not explored"
+        if pivots:
+            message += f" (after {pivots} exact simplex pivots)"
+        start_point = FaceVertex(start_vertex, start_objective, ["start"])
+        timings["total"] = sum(timings.values())
+        return FaceResult(
+            True, message, "dual", bound, y, free, len(fixed_cols), None, [start_point], 0, model, cost, timings
+        )
     sign = np.array([1 if dj > 0 else -1 if dj < 0 else 0 for dj in d], dtype=np.int64)
     fixed_vals = np.where(sign[fixed_cols] < 0, upper[fixed_cols], lower[fixed_cols]).astype(np.float64)
     fixed_values = {int(j): Fraction(int(v)) for j, v in zip(fixed_cols, fixed_vals, strict=True) if v}
@@ -708,7 +720,7 @@ def explore_face(
             reduced_vertices[tuple(sorted(xr.items()))] = FaceVertex(xr, bound, [how])
         return new
 
-    highs = _highs_for_face(reduced)
+    highs = _highs_for_face(reduced, _face_basis(model, basis, free))
     local = np.arange(len(free), dtype=np.int64)
     vanishing_local, probes = _probe_support(highs, reduced, local, reduced_vertices, record_reduced)
     timings["support"] = time.perf_counter() - t0
@@ -763,8 +775,8 @@ def explore_face(
         f"optimal face explored by {how}: {len(found)} distinct vertices, {n_frac} fractional; "
         f"starting vertex optimal exactly (c.x* = L(y) in rationals)"
     )
-    if repairs:
-        message += f" after {repairs} basis repair(s) of float ties broken the wrong way"
+    if pivots:
+        message += f" after {pivots} exact simplex pivot(s) past float ties broken the wrong way"
     if rejected:
         message += f"; {len(rejected)} LP answers rejected by the exact checks"
     return FaceResult(

@@ -281,6 +281,8 @@ def _explore_spec(spec: dict):
     start = time.perf_counter()
     keys = ("shape", "max_edge_sq", "boundary", "conormal", "energy", "area_weight")
     base = {"spec": {k: spec[k] for k in keys if k in spec}}
+    if spec.get("method") == "colgen":
+        return _explore_colgen_spec(spec, base, start)
     try:
         model, cost = face_model(spec)
     except InputError as exc:
@@ -313,15 +315,73 @@ def _explore_spec(spec: dict):
         )
         out["face"] = face.as_dict()
         out["face_seconds"] = face.timings.get("total", 0.0)
-        out["fractional"] = [
-            {
-                "entries": len(v.fractional),
-                "denominators": v.denominators,
-                "values": [str(q) for q in v.values[:8]],
-                "labels": [model.col_label(j) for j in sorted(v.fractional)[:12]],
-            }
-            for v in face.fractional_vertices[:5]
-        ]
+        out["fractional"] = _fractional_records(model, face)
+    out["seconds"] = time.perf_counter() - start
+    return model, lp, face, out
+
+
+def _fractional_records(model, face) -> list[dict]:
+    return [
+        {
+            "entries": len(v.fractional),
+            "denominators": v.denominators,
+            "values": [str(q) for q in v.values[:8]],
+            "labels": [model.col_label(j) for j in sorted(v.fractional)[:12]],
+        }
+        for v in face.fractional_vertices[:5]
+    ]
+
+
+def _explore_colgen_spec(spec: dict, base: dict, start: float):
+    """:func:`_explore_spec` through column generation (:func:`tumcheck.colgen.face.explore_colgen_face`)."""
+    from tumcheck.colgen.face import explore_colgen_face
+
+    base["spec"]["method"] = "colgen"
+    try:
+        if (spec.get("perturbation") or {}).get("kind", "none") != "none":
+            raise InputError("the column generation face hunt takes the unperturbed energies only")
+        space = _space_of(spec)
+        boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
+        weight = spec.get("area_weight")
+        found = explore_colgen_face(
+            space,
+            boundary,
+            spec.get("energy", "willmore"),
+            area_weight=None if weight is None else float(weight),
+            drop_flat_folds=bool(spec.get("drop_flat_folds", False)),
+            directions=int(spec.get("directions", 20)),
+            seed=int(spec.get("seed", 0)),
+            time_limit=spec.get("time_limit", 1800.0),
+            face_time_limit=float(spec.get("face_time_limit", 60.0)),
+        )
+    except InputError as exc:
+        return (
+            None,
+            None,
+            None,
+            {**base, "status": "bad_input", "message": str(exc), "seconds": time.perf_counter() - start},
+        )
+    lp, face = found.lp, found.face
+    model = None if lp is None else lp.model
+    out: dict[str, Any] = {
+        **base,
+        "status": found.colgen.status if lp is None else lp.status,
+        "message": found.message,
+        "objective": found.colgen.objective if lp is None else lp.objective,
+        "n_rows": None if model is None else model.n_rows,
+        "n_cols": found.dictionary_columns,
+        "returned_integral": bool(found.colgen.integrality and found.colgen.integrality.integral),
+        "build_seconds": 0.0,
+        "solve_seconds": found.timings.get("colgen", 0.0) + found.timings.get("restricted_lp", 0.0),
+        "colgen": found.as_dict(),
+        "face_of_full_polytope": found.certified,
+    }
+    if face is not None:
+        out["face"] = face.as_dict()
+        out["face_seconds"] = found.timings.get("face", 0.0)
+        out["fractional"] = _fractional_records(model, face)
+    if not found.certified and face is not None:
+        out["status"] = "uncertified"  # nothing is claimed for the whole dictionary
     out["seconds"] = time.perf_counter() - start
     return model, lp, face, out
 
@@ -377,16 +437,24 @@ def face_specs(level: str = "small") -> list[dict]:
     ``w x w`` loops at heights ``0`` and ``h`` (``toward``, ``inward``).
     Energies: Willmore, and Willmore plus area at weights 0.1 and 1.  The
     levels choose ``(w, h, max_edge_sq)``: ``small`` boxes of up to ~50k
-    columns, ``default`` up to ~300k, ``large`` up to ~800k.
+    columns, ``default`` up to ~300k, ``large`` up to ~800k, and ``huge`` the
+    12.6 M-column dictionary of ``(4, 4, 2)`` with ``max_edge_sq`` 24, Willmore
+    energy only, solved by column generation (``"method": "colgen"``: the face
+    explored is that of the restricted model, priced exactly against the rest
+    of the dictionary).
     """
     spaces = {
         "small": [(1, 1, 3), (1, 2, 3), (1, 3, 3), (1, 1, 5), (2, 1, 3), (2, 2, 3)],
         "default": [(1, 2, 5), (1, 1, 6), (1, 1, 9), (2, 3, 3), (2, 1, 5), (1, 3, 5), (1, 1, 13), (3, 2, 3)],
         "large": [(2, 2, 5), (1, 2, 6), (3, 3, 3), (2, 4, 3), (1, 2, 9)],
+        # through column generation: the 12.6 M-column dictionary of (4, 4, 2), max_edge_sq 24
+        "huge": [(2, 2, 24)],
     }
     if level not in spaces:
-        raise InputError(f"unknown face hunt level {level!r}: expected small, default, large")
+        raise InputError(f"unknown face hunt level {level!r}: expected small, default, large, huge")
     energies = [("willmore", None), ("willmore+area", 0.1), ("willmore+area", 1.0)]
+    if level == "huge":
+        energies = energies[:1]  # the paper's energy; each point is a column generation solve and a large face
     specs = []
     # Energies outermost: a sweep cut short by its time limit has covered every space with Willmore first.
     for energy, weight in energies:
@@ -407,6 +475,8 @@ def face_specs(level: str = "small") -> list[dict]:
                 }
                 if weight is not None:
                     spec["area_weight"] = weight
+                if level == "huge":
+                    spec["method"] = "colgen"
                 specs.append(spec)
     return specs
 

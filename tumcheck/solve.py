@@ -67,6 +67,7 @@ import scipy.sparse as sp
 from tumcheck.errors import InputError
 from tumcheck.lattice import Quadrangles, TriangleSpace
 from tumcheck.matrices import LabelledMatrix, constraint_matrix_b, constraint_matrix_d
+from tumcheck.rational import refined_solve
 
 __all__ = [
     "Model",
@@ -1175,7 +1176,9 @@ def exact_duals(model: Model, basis: tuple[np.ndarray, np.ndarray], cost: Sequen
 
     ``basis`` holds HiGHS's column and row status codes.  A basic column ``j``
     has zero reduced cost, ``A[:, j].y = cost[j]``; a basic row (its slack is
-    basic) has ``y_i = 0``.  Raises ``ValueError`` if the basis matrix is singular.
+    basic) has ``y_i = 0``.  The equations hold exactly for the ``y``
+    returned (the proofs built on ``y`` need no more: every ``y`` gives the
+    bound ``L(y)``).  Raises ``ValueError`` if they have no solution.
 
     >>> from tumcheck.boundary import rectangle
     >>> space = TriangleSpace((2, 2, 1), 2)
@@ -1193,10 +1196,16 @@ def exact_duals(model: Model, basis: tuple[np.ndarray, np.ndarray], cost: Sequen
     if len(basic_cols) != len(free_rows):
         raise ValueError(f"basis has {len(basic_cols)} basic columns for {len(free_rows)} nonbasic rows")
     system = model.matrix.matrix.astype(np.int64)[free_rows][:, basic_cols].T
-    exact = exact_solve(system, [Fraction(cost[j]) for j in basic_cols])
-    if exact.solution is None:
-        raise ValueError(f"basis matrix is singular (exact rank {exact.rank} < {len(basic_cols)})")
+    rhs = [Fraction(cost[j]) for j in basic_cols]
+    # Large bases: float LU proposes the digits, exact integer residuals prove them (tumcheck.rational);
+    # elimination over QQ when that cannot conclude (and to report the rank of a singular basis).
+    solution = refined_solve(system, rhs)
+    if solution is None:
+        exact = exact_solve(system, rhs)
+        if exact.solution is None:
+            raise ValueError(f"basis matrix is singular (exact rank {exact.rank} < {len(basic_cols)})")
+        solution = exact.solution
     y = [Fraction(0)] * model.n_rows
-    for i, v in zip(free_rows.tolist(), exact.solution, strict=True):
+    for i, v in zip(free_rows.tolist(), solution, strict=True):
         y[i] = v
     return y
