@@ -3,7 +3,8 @@
 For an integer matrix ``M`` (n x n) and a rational right-hand side ``b``,
 :func:`refined_solve` finds an exact rational solution of ``M z = b`` (the
 solution when ``M`` is nonsingular; uniqueness is not checked), with a
-floating-point LU factorization (``scipy.sparse.linalg.splu``) doing the heavy work and integer arithmetic keeping every step exact
+floating-point LU factorization (``scipy.sparse.linalg.splu``) doing the
+heavy work and integer arithmetic keeping every step exact
 (numeric-symbolic iterative refinement; Wan, "An algorithm to solve integer
 linear systems exactly using numerical methods", J. Symbolic Comput. 41, 2006):
 
