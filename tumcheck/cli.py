@@ -756,7 +756,6 @@ def _explore_face(args, space, result, progress: bool) -> None:
     from pathlib import Path
 
     from tumcheck.faces import explore_face
-    from tumcheck.solve import solve_lp
     from tumcheck.ties import face_certificates, strict_gap_certificate, write_certificate
 
     spec = {
@@ -769,12 +768,30 @@ def _explore_face(args, space, result, progress: bool) -> None:
     }
     lp = result
     if args.method == "colgen":
-        # The restricted model (all triangles, the generated quadrangles) is the face x_q = 0 (q not generated)
-        # of the full polytope, so its optimal face is a face of the full polytope too.
-        print("face of the restricted model (all triangles, generated quadrangles): a face of the full polytope")
-        lp = solve_lp(result.model, keep_basis=True)
-        spec = None
-    face = explore_face(lp, directions=args.explore_face, progress=True, time_limit=args.time_limit)
+        from tumcheck.colgen.face import explore_colgen_face
+
+        # The restricted model's optimal face is a face of the full one once an exact dual prices every
+        # quadrangle outside it (tumcheck.colgen.face): certify, then explore.
+        found = explore_colgen_face(
+            space,
+            result.model.boundary,
+            args.energy,
+            drop_flat_folds=bool(args.drop_flat_folds),
+            directions=args.explore_face,
+            time_limit=args.time_limit,
+            face_time_limit=args.time_limit,
+            progress=progress,
+            colgen_result=result,
+        )
+        print(found.message)
+        if found.face is None or not found.certified:
+            print("optimal face not determined for the whole dictionary: nothing is claimed about it")
+            return
+        lp, face = found.lp, found.face
+        spec.update(method="colgen", quadrangle_ids=found.quadrangle_ids.tolist())
+        print("face of the restricted model (all triangles, certified quadrangles): a face of the full optimal face")
+    else:
+        face = explore_face(lp, directions=args.explore_face, progress=True, time_limit=args.time_limit)
     print(face.summary())
     if not args.out:
         return

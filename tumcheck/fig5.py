@@ -235,15 +235,38 @@ def hunt_task(spec: dict) -> dict:
     return out
 
 
+def colgen_restricted_model(spec: dict):
+    """``(model, fans, costs, ids)``: the restricted model of a column generation spec (every triangle and the
+    quadrangles ``spec["quadrangle_ids"]``, :func:`tumcheck.colgen.certificates.restricted_model`)."""
+    from tumcheck.colgen.certificates import restricted_model
+    from tumcheck.colgen.costs import QuadrangleCosts
+    from tumcheck.colgen.fans import EdgeFans
+
+    space = _space_of(spec)
+    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
+    weight = spec.get("area_weight")
+    fans = EdgeFans(space, bool(spec.get("drop_flat_folds", False)))
+    costs = QuadrangleCosts(fans, spec.get("energy", "willmore"), area_weight=None if weight is None else float(weight))
+    ids = np.unique(np.asarray(spec["quadrangle_ids"], dtype=np.int64))
+    if ids.size and (ids[0] < 0 or ids[-1] >= fans.n_quadrangles):
+        raise InputError(f"quadrangle id outside 0..{fans.n_quadrangles - 1} in the spec")
+    return restricted_model(fans, costs, boundary, ids, boundary.name), fans, costs, ids
+
+
 def face_model(spec: dict) -> tuple[Model, list[Fraction]]:
     """The model of a face-hunt spec and its exact cost vector.
 
+    A column generation spec (``"method": "colgen"`` with ``quadrangle_ids``)
+    gives its restricted model (:func:`colgen_restricted_model`).
     Unperturbed specs (no ``perturbation`` or kind ``"none"``) take the
     energy (``energy``, ``area_weight``) as built, with the costs as the exact
     rationals of their float64 values; perturbed ones take the hunt's
     rational costs ``N / denominator`` (:func:`hunt_model`).
     """
     kind = (spec.get("perturbation") or {}).get("kind", "none")
+    if spec.get("method") == "colgen" and "quadrangle_ids" in spec:
+        model = colgen_restricted_model(spec)[0]
+        return model, [Fraction(float(c)) for c in model.cost]
     if kind != "none":
         model, numerators, denominator = hunt_model(spec)
         return model, [Fraction(int(n), denominator) for n in numerators]

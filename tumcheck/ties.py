@@ -135,6 +135,19 @@ def _rebuild(certificate: dict) -> tuple[Model | None, list[Fraction] | None, li
     return (None, None, reasons) if reasons else (model, cost, [])
 
 
+def _outside_reasons(spec: dict, y: list[Fraction]) -> list[str]:
+    """A column generation certificate's model is restricted: its dual must price the rest of the dictionary
+    (:func:`tumcheck.colgen.certificates.exact_outside_pricing`) for ``L(y)`` to bound the whole LP."""
+    from tumcheck.colgen.certificates import exact_outside_pricing
+    from tumcheck.fig5 import colgen_restricted_model
+
+    _, fans, costs, ids = colgen_restricted_model(spec)
+    pricing = exact_outside_pricing(fans, costs, y, ids)
+    if pricing.proves_optimal:
+        return []
+    return [f"{pricing.negative} quadrangles outside the restricted model price negative: not optimal for D"]
+
+
 def _explicit_model(data: dict) -> tuple[Model, list[Fraction]]:
     """A model written out in a certificate (any integer matrix; labels are plain indices)."""
     matrix = sp.csc_array(
@@ -280,6 +293,9 @@ def verify_tie_certificate(certificate: dict | str | Path) -> CertificateCheck:
     of, oi = _objective(cost, xf), _objective(cost, xi)
     if of != bound:
         reasons.append(f"cost.x_fractional - L(y) = {float(of - bound):.3g} != 0: not proved optimal")
+    spec = certificate["instance"].get("spec") or {}
+    if spec.get("method") == "colgen":
+        reasons.extend(_outside_reasons(spec, y))
     if oi != bound:
         reasons.append(f"cost.x_integral - L(y) = {float(oi - bound):.3g} != 0: not a tie")
     if str(bound) != certificate["objective"]:

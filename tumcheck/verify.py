@@ -120,6 +120,11 @@ def _verify_tie(cert: dict, path: Path | None) -> Verification:
         kind=kind,
         claim=claim,
         checked=["both vertices (D x = r', bounds, exact rank), exact dual with L(y) = c.x of both"]
+        + (
+            ["the model is restricted (column generation): every quadrangle outside it priced >= 0 exactly by y"]
+            if (cert.get("instance", {}).get("spec") or {}).get("method") == "colgen"
+            else []
+        )
         if check.ok
         else [],
         reasons=list(check.reasons),

@@ -61,7 +61,8 @@ class ColgenFace:
     ``pricing`` its exact outside pricing; ``lp`` the last restricted LP;
     ``rounds`` of certification (1 when the first dual prices everything);
     ``added`` quadrangles added by them; ``colgen``: the column generation
-    result; ``dictionary_columns``.
+    result; ``dictionary_columns``; ``quadrangle_ids`` the canonical ids of the
+    certified restricted model's quadrangles.
     """
 
     certified: bool
@@ -74,6 +75,7 @@ class ColgenFace:
     rounds: int = 0
     added: int = 0
     timings: dict[str, float] = field(default_factory=dict)
+    quadrangle_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -102,20 +104,25 @@ def explore_colgen_face(
     face_time_limit: float | None = 60.0,
     progress: bool = False,
     max_rounds: int = MAX_CERTIFY_ROUNDS,
+    colgen_result: SolveResult | None = None,
 ) -> ColgenFace:
     """Column generation, then the restricted optimal face, certified against the whole dictionary exactly.
 
     ``directions``, ``seed``, ``face_time_limit`` go to
     :func:`tumcheck.faces.explore_face`; ``time_limit`` bounds the column
     generation.  The costs are the exact rationals of their float64 values.
+    ``colgen_result``: an optimal :func:`~tumcheck.colgen.solve_colgen` answer
+    for the same arguments, used instead of solving again.
     """
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     fans = EdgeFans(space, drop_flat_folds)
     costs = QuadrangleCosts(fans, energy, area_weight=area_weight)
-    colgen = solve_colgen(
-        space, boundary, energy, area_weight=area_weight, fans=fans, time_limit=time_limit, progress=progress
-    )
+    colgen = colgen_result
+    if colgen is None:
+        colgen = solve_colgen(
+            space, boundary, energy, area_weight=area_weight, fans=fans, time_limit=time_limit, progress=progress
+        )
     timings["colgen"] = time.perf_counter() - t0
     dictionary_columns = int(space.n_oriented + fans.n_quadrangles)
     if colgen.status != "optimal":
@@ -160,4 +167,4 @@ def explore_colgen_face(
         f"restricted face certified: {pricing.summary()}; its {len(face.vertices)} vertices found are "
         "optimal vertices of the whole dictionary's LP"
     )
-    return ColgenFace(True, message, face, pricing, lp, colgen, dictionary_columns, rounds, added, timings)
+    return ColgenFace(True, message, face, pricing, lp, colgen, dictionary_columns, rounds, added, timings, ids)
