@@ -71,6 +71,7 @@ from tumcheck.solve import (
     exact_solve,
     load_model,
     new_highs,
+    set_basis,
 )
 
 __all__ = [
@@ -488,21 +489,12 @@ def _face_basis(model: Model, basis, free: np.ndarray):
 
 def _highs_with_basis(model: Model, basis):
     """HiGHS with the model loaded and ``basis`` set, ready for primal simplex re-solves."""
-    import highspy
-
     highs = new_highs(False)
     load_model(highs, model)
     highs.setOptionValue("presolve", "off")
     highs.setOptionValue("solver", "simplex")
     highs.setOptionValue("simplex_strategy", 4)  # primal simplex: a cost change keeps the basis primal feasible
-    col_status, row_status = basis
-    hb = highspy.HighsBasis()
-    status = highspy.HighsBasisStatus
-    codes = [status.kLower, status.kBasic, status.kUpper, status.kZero, status.kNonbasic]
-    hb.col_status = [codes[int(s)] for s in col_status]
-    hb.row_status = [codes[int(s)] for s in row_status]
-    hb.valid = True
-    highs.setBasis(hb)
+    set_basis(highs, basis)
     return highs
 
 

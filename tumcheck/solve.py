@@ -85,6 +85,7 @@ __all__ = [
     "check_integrality",
     "exact_solve",
     "exact_duals",
+    "set_basis",
     "estimate_memory",
     "check_memory",
     "available_memory_gb",
@@ -927,6 +928,7 @@ def solve_lp(
     presolve: bool = False,
     keep_basis: bool = False,
     tol: float = DEFAULT_TOLERANCE,
+    start_basis: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> SolveResult:
     """Solve the LP relaxation (9)/(10) (or the B LP) with HiGHS; the answer is a vertex.
 
@@ -936,7 +938,9 @@ def solve_lp(
     presolve spends longer searching for dependent rows than the simplex
     spends solving.  ``keep_basis`` stores the basis status codes (needed by
     :func:`exact_duals`).  ``verbose`` shows HiGHS's own log (off by default,
-    so that the caller's output stays its own).  The answer is checked by :func:`check_integrality`.
+    so that the caller's output stays its own).  ``start_basis`` (column and
+    row status codes) warm-starts the simplex.  The answer is checked by
+    :func:`check_integrality`.
     """
     if method not in ("simplex", "ipm"):
         raise InputError(f"unknown LP method {method!r}: expected 'simplex' or 'ipm'")
@@ -954,6 +958,8 @@ def solve_lp(
         highs.setOptionValue("solver", "ipm")
         highs.setOptionValue("run_crossover", "on")
         name = "HiGHS interior point + crossover"
+    if start_basis is not None:
+        set_basis(highs, start_basis)
     start = time.perf_counter()
     run_interruptibly(highs)
     timings["solve"] = time.perf_counter() - start
@@ -1168,6 +1174,20 @@ def solve(
 def _not_started(model: Model, message: str) -> SolveResult:
     empty = np.zeros(0, dtype=np.int64)
     return SolveResult("time_limit", message, None, None, empty, empty, None, dict(model.timings), "none", model)
+
+
+def set_basis(highs, basis: tuple[np.ndarray, np.ndarray]) -> None:
+    """Give HiGHS a starting basis: column and row status codes (``BASIS_*``, HiGHS's order)."""
+    import highspy
+
+    col_status, row_status = basis
+    hb = highspy.HighsBasis()
+    status = highspy.HighsBasisStatus
+    codes = [status.kLower, status.kBasic, status.kUpper, status.kZero, status.kNonbasic]
+    hb.col_status = [codes[int(s)] for s in col_status]
+    hb.row_status = [codes[int(s)] for s in row_status]
+    hb.valid = True
+    highs.setBasis(hb)
 
 
 # ================================================================ exact duals

@@ -43,7 +43,7 @@ from tumcheck.colgen.lp import solve_colgen
 from tumcheck.errors import InputError
 from tumcheck.faces import FaceResult, explore_face
 from tumcheck.lattice import TriangleSpace
-from tumcheck.solve import SolveResult, solve_lp
+from tumcheck.solve import BASIS_LOWER, SolveResult, solve_lp
 
 __all__ = ["ColgenFace", "explore_colgen_face", "MAX_CERTIFY_ROUNDS"]
 
@@ -133,9 +133,10 @@ def explore_colgen_face(
     model, added = colgen.model, 0
     dual = pricing = lp = None
     # Certify first (exact dual and exact pricing only), then explore the face of the certified model once.
+    warm = None
     for rounds in range(1, max_rounds + 1):
         t0 = time.perf_counter()
-        lp = solve_lp(model, keep_basis=True)
+        lp = solve_lp(model, keep_basis=True, start_basis=warm)
         timings["restricted_lp"] = timings.get("restricted_lp", 0.0) + time.perf_counter() - t0
         if lp.status != "optimal":
             message = f"restricted LP: {lp.message}"
@@ -151,8 +152,14 @@ def explore_colgen_face(
         timings["exact_pricing"] = timings.get("exact_pricing", 0.0) + time.perf_counter() - t0
         if pricing.proves_optimal:
             break
-        ids = np.union1d(ids, pricing.negative_ids)
+        grown = np.union1d(ids, pricing.negative_ids)
         added += int(pricing.negative_ids.size)
+        # Warm start: the old basis, the new columns nonbasic at 0 (it stays primal feasible).
+        col_status = np.full(space.n_oriented + grown.size, BASIS_LOWER, dtype=np.int8)
+        col_status[: space.n_oriented] = lp.basis[0][: space.n_oriented]
+        col_status[space.n_oriented + np.searchsorted(grown, ids)] = lp.basis[0][space.n_oriented :]
+        warm = (col_status, lp.basis[1])
+        ids = grown
         model = restricted_model(fans, costs, boundary, ids, boundary.name)
     else:
         message = f"not certified after {max_rounds} rounds: {pricing.summary() if pricing else ''}"
