@@ -96,3 +96,31 @@ def test_a_colgen_certificates_dual_must_price_the_rest_of_the_dictionary():
     assert _outside_reasons(spec, list(found.face.dual)) == []
     shaken = [v - 1 for v in found.face.dual]  # every quadrangle's reduced cost drops by 2
     assert "price negative" in _outside_reasons(spec, shaken)[0]
+
+
+def test_colgen_face_task_agrees_with_the_full_models_face():
+    from tumcheck.fig5 import face_hunt_data, face_task
+
+    spec = {"shape": [3, 3, 1], "max_edge_sq": 3, "boundary": "rect:1x1+1+1@0", "conormal": "up", "energy": "willmore"}
+    full = face_task(spec)
+    colgen = face_task({**spec, "method": "colgen"})
+    assert colgen["face_of_full_polytope"] and colgen["colgen"]["outside_pricing"]["negative"] == 0
+    assert colgen["n_cols"] == full["n_cols"] and colgen["colgen"]["restricted_columns"] < full["n_cols"]
+    assert colgen["face"]["objective"] == full["face"]["objective"]  # the same exact LP optimum
+    data = face_hunt_data([{"spec": spec, "result": colgen}])
+    (row,) = data["instances"]
+    assert row["method"] == "colgen" and row["certified"] and row["ilp_equals_lp"]
+    uncertified = dict(colgen, face_of_full_polytope=False)
+    (row,) = face_hunt_data([{"spec": spec, "result": uncertified}])["instances"]
+    assert not row["ilp_equals_lp"]  # a restricted face proves nothing about the whole LP uncertified
+
+
+def test_the_huge_face_hunt_level_goes_through_column_generation():
+    from tumcheck.fig5 import face_specs
+    from tumcheck.lattice import TriangleSpace
+
+    specs = face_specs("huge")
+    assert specs and all(s["method"] == "colgen" and s["energy"] == "willmore" for s in specs)
+    space = TriangleSpace(tuple(specs[0]["shape"]), specs[0]["max_edge_sq"])
+    counts = space.dictionary_counts()
+    assert 2 * counts.n_triangles + counts.sum_k_sq >= 10_000_000  # oriented triangles and quadrangles: the columns

@@ -376,6 +376,8 @@ def _explore_colgen_spec(spec: dict, base: dict, start: float):
             seed=int(spec.get("seed", 0)),
             time_limit=spec.get("time_limit", 1800.0),
             face_time_limit=float(spec.get("face_time_limit", 60.0)),
+            flat_depth=int(spec.get("flat_depth", 6)),
+            partners_per_leak=int(spec.get("partners_per_leak", 2)),
         )
     except InputError as exc:
         return (
@@ -499,7 +501,8 @@ def face_specs(level: str = "small") -> list[dict]:
                 if weight is not None:
                     spec["area_weight"] = weight
                 if level == "huge":
-                    spec["method"] = "colgen"
+                    # the growth for boxes wider than the surface (tumcheck.colgen.region): 180 s instead of > 17 min
+                    spec.update(method="colgen", flat_depth=0, partners_per_leak=4)
                 specs.append(spec)
     return specs
 
@@ -1031,8 +1034,21 @@ def face_hunt_data(records: Iterable[dict]) -> dict:
                 face_seconds=round(timing["face_seconds"], 3),
                 returned_integral=result["returned_integral"],
                 face={k: face[k] for k in face if k not in ("timings",)},
-                ilp_equals_lp=bool(face["success"] and face["integral_vertices"] > 0),
+                ilp_equals_lp=bool(
+                    face["success"] and face["integral_vertices"] > 0 and result.get("face_of_full_polytope", True)
+                ),
                 fractional=result.get("fractional", []),
+            )
+        if result.get("colgen"):
+            # the face of a restricted model: a face of the whole LP's optimal face only when certified
+            colgen = result["colgen"]
+            row.update(
+                method="colgen",
+                certified=bool(result.get("face_of_full_polytope")),
+                restricted_columns=colgen.get("restricted_columns"),
+                certify_rounds=colgen.get("certify_rounds"),
+                outside_pricing=colgen.get("outside_pricing"),
+                colgen_seconds=round(colgen.get("timings", {}).get("colgen", 0.0), 3),
             )
         instances.append(row)
     explored = [r for r in instances if r.get("face")]
@@ -1047,6 +1063,8 @@ def face_hunt_data(records: Iterable[dict]) -> dict:
         "with_fractional_vertex": sum(r["face"]["fractional_vertices"] > 0 for r in explored),
         "ilp_equals_lp_proved": sum(r["ilp_equals_lp"] for r in explored),
         "largest_n_cols": max((r["n_cols"] for r in explored), default=0),
+        "colgen": sum(r.get("method") == "colgen" for r in explored),
+        "colgen_certified": sum(bool(r.get("certified")) for r in explored),
         "vertices_checked": sum(r["face"]["vertices"] for r in explored),
     }
     return {"totals": totals, "instances": instances}
@@ -1072,6 +1090,8 @@ def face_hunt_table(data: dict) -> str:
         how = "complete" if f["complete"] else f"sampled, {f['n_lps']} LPs"
         if not f["success"]:
             how = "not determined"
+        elif r.get("method") == "colgen":
+            how += ", colgen " + ("certified" if r.get("certified") else "NOT certified: restricted face only")
         lines.append(
             f"| {where} | {spec['boundary']} ({spec['conormal']}) | {energy} | {r['n_cols']} | {f['n_free']} "
             f"| {f['dimension_bound']} | {f['vertices']} | {f['fractional_vertices']} | {how} "

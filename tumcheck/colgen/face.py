@@ -105,6 +105,8 @@ def explore_colgen_face(
     progress: bool = False,
     max_rounds: int = MAX_CERTIFY_ROUNDS,
     colgen_result: SolveResult | None = None,
+    flat_depth: int = 6,
+    partners_per_leak: int = 2,
 ) -> ColgenFace:
     """Column generation, then the restricted optimal face, certified against the whole dictionary exactly.
 
@@ -112,7 +114,8 @@ def explore_colgen_face(
     :func:`tumcheck.faces.explore_face`; ``time_limit`` bounds the column
     generation.  The costs are the exact rationals of their float64 values.
     ``colgen_result``: an optimal :func:`~tumcheck.colgen.solve_colgen` answer
-    for the same arguments, used instead of solving again.
+    for the same arguments, used instead of solving again; ``flat_depth`` and
+    ``partners_per_leak`` steer its growth (they change the path, not the answer).
     """
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
@@ -121,7 +124,15 @@ def explore_colgen_face(
     colgen = colgen_result
     if colgen is None:
         colgen = solve_colgen(
-            space, boundary, energy, area_weight=area_weight, fans=fans, time_limit=time_limit, progress=progress
+            space,
+            boundary,
+            energy,
+            area_weight=area_weight,
+            fans=fans,
+            time_limit=time_limit,
+            progress=progress,
+            flat_depth=flat_depth,
+            partners_per_leak=partners_per_leak,
         )
     timings["colgen"] = time.perf_counter() - t0
     dictionary_columns = int(space.n_oriented + fans.n_quadrangles)
