@@ -145,36 +145,48 @@ def explore_colgen_face(
     dual = pricing = lp = None
     # Certify first (exact dual and exact pricing only), then explore the face of the certified model once.
     warm = None
-    for rounds in range(1, max_rounds + 1):
-        t0 = time.perf_counter()
-        lp = solve_lp(model, keep_basis=True, start_basis=warm)
-        timings["restricted_lp"] = timings.get("restricted_lp", 0.0) + time.perf_counter() - t0
-        if lp.status != "optimal":
-            message = f"restricted LP: {lp.message}"
-            return ColgenFace(False, message, None, None, lp, colgen, dictionary_columns, rounds, added, timings)
-        t0 = time.perf_counter()
-        dual = explore_face(lp, dual_only=True)
-        timings["exact_dual"] = timings.get("exact_dual", 0.0) + time.perf_counter() - t0
-        if dual.objective is None:
-            message = f"restricted face: {dual.message}"
-            return ColgenFace(False, message, dual, None, lp, colgen, dictionary_columns, rounds, added, timings)
-        t0 = time.perf_counter()
-        pricing = exact_outside_pricing(fans, costs, dual.dual, ids)
-        timings["exact_pricing"] = timings.get("exact_pricing", 0.0) + time.perf_counter() - t0
-        if pricing.proves_optimal:
-            break
-        grown = np.union1d(ids, pricing.negative_ids)
-        added += int(pricing.negative_ids.size)
-        # Warm start: the old basis, the new columns nonbasic at 0 (it stays primal feasible).
-        col_status = np.full(space.n_oriented + grown.size, BASIS_LOWER, dtype=np.int8)
-        col_status[: space.n_oriented] = lp.basis[0][: space.n_oriented]
-        col_status[space.n_oriented + np.searchsorted(grown, ids)] = lp.basis[0][space.n_oriented :]
-        warm = (col_status, lp.basis[1])
-        ids = grown
-        model = restricted_model(fans, costs, boundary, ids, boundary.name)
-    else:
-        message = f"not certified after {max_rounds} rounds: {pricing.summary() if pricing else ''}"
-        return ColgenFace(False, message, dual, pricing, lp, colgen, dictionary_columns, max_rounds, added, timings)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(desc="certifying the restricted face (exact dual, exact pricing)", unit="round", leave=False)
+    try:
+        for rounds in range(1, max_rounds + 1):
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix_str(f"{added} quadrangles added")
+            t0 = time.perf_counter()
+            lp = solve_lp(model, keep_basis=True, start_basis=warm)
+            timings["restricted_lp"] = timings.get("restricted_lp", 0.0) + time.perf_counter() - t0
+            if lp.status != "optimal":
+                message = f"restricted LP: {lp.message}"
+                return ColgenFace(False, message, None, None, lp, colgen, dictionary_columns, rounds, added, timings)
+            t0 = time.perf_counter()
+            dual = explore_face(lp, dual_only=True)
+            timings["exact_dual"] = timings.get("exact_dual", 0.0) + time.perf_counter() - t0
+            if dual.objective is None:
+                message = f"restricted face: {dual.message}"
+                return ColgenFace(False, message, dual, None, lp, colgen, dictionary_columns, rounds, added, timings)
+            t0 = time.perf_counter()
+            pricing = exact_outside_pricing(fans, costs, dual.dual, ids)
+            timings["exact_pricing"] = timings.get("exact_pricing", 0.0) + time.perf_counter() - t0
+            if pricing.proves_optimal:
+                break
+            grown = np.union1d(ids, pricing.negative_ids)
+            added += int(pricing.negative_ids.size)
+            # Warm start: the old basis, the new columns nonbasic at 0 (it stays primal feasible).
+            col_status = np.full(space.n_oriented + grown.size, BASIS_LOWER, dtype=np.int8)
+            col_status[: space.n_oriented] = lp.basis[0][: space.n_oriented]
+            col_status[space.n_oriented + np.searchsorted(grown, ids)] = lp.basis[0][space.n_oriented :]
+            warm = (col_status, lp.basis[1])
+            ids = grown
+            model = restricted_model(fans, costs, boundary, ids, boundary.name)
+        else:
+            message = f"not certified after {max_rounds} rounds: {pricing.summary() if pricing else ''}"
+            return ColgenFace(False, message, dual, pricing, lp, colgen, dictionary_columns, max_rounds, added, timings)
+    finally:
+        if bar is not None:
+            bar.close()
     t0 = time.perf_counter()
     face = explore_face(lp, directions=directions, seed=seed, time_limit=face_time_limit, progress=progress)
     timings["face"] = time.perf_counter() - t0
