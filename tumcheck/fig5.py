@@ -235,6 +235,15 @@ def hunt_task(spec: dict) -> dict:
     return out
 
 
+def _energy_instance(spec: dict):
+    """``(space, boundary, energy, area_weight, drop_flat_folds)`` of an unperturbed face-hunt spec."""
+    space = _space_of(spec)
+    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
+    weight = spec.get("area_weight")
+    weight = None if weight is None else float(weight)
+    return space, boundary, spec.get("energy", "willmore"), weight, bool(spec.get("drop_flat_folds", False))
+
+
 def colgen_restricted_model(spec: dict):
     """``(model, fans, costs, ids)``: the restricted model of a column generation spec (every triangle and the
     quadrangles ``spec["quadrangle_ids"]``, :func:`tumcheck.colgen.certificates.restricted_model`)."""
@@ -242,11 +251,9 @@ def colgen_restricted_model(spec: dict):
     from tumcheck.colgen.costs import QuadrangleCosts
     from tumcheck.colgen.fans import EdgeFans
 
-    space = _space_of(spec)
-    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
-    weight = spec.get("area_weight")
-    fans = EdgeFans(space, bool(spec.get("drop_flat_folds", False)))
-    costs = QuadrangleCosts(fans, spec.get("energy", "willmore"), area_weight=None if weight is None else float(weight))
+    space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
+    fans = EdgeFans(space, drop_flat_folds)
+    costs = QuadrangleCosts(fans, energy, area_weight=weight)
     ids = np.unique(np.asarray(spec["quadrangle_ids"], dtype=np.int64))
     if ids.size and (ids[0] < 0 or ids[-1] >= fans.n_quadrangles):
         raise InputError(f"quadrangle id outside 0..{fans.n_quadrangles - 1} in the spec")
@@ -270,17 +277,8 @@ def face_model(spec: dict) -> tuple[Model, list[Fraction]]:
     if kind != "none":
         model, numerators, denominator = hunt_model(spec)
         return model, [Fraction(int(n), denominator) for n in numerators]
-    space = _space_of(spec)
-    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
-    weight = spec.get("area_weight")
-    model = build_model(
-        space,
-        boundary,
-        spec.get("energy", "willmore"),
-        "D",
-        bool(spec.get("drop_flat_folds", False)),
-        area_weight=None if weight is None else float(weight),
-    )
+    space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
+    model = build_model(space, boundary, energy, "D", drop_flat_folds, area_weight=weight)
     return model, [Fraction(float(c)) for c in model.cost]
 
 
@@ -363,15 +361,13 @@ def _explore_colgen_spec(spec: dict, base: dict, start: float):
     try:
         if (spec.get("perturbation") or {}).get("kind", "none") != "none":
             raise InputError("the column generation face hunt takes the unperturbed energies only")
-        space = _space_of(spec)
-        boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
-        weight = spec.get("area_weight")
+        space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
         found = explore_colgen_face(
             space,
             boundary,
-            spec.get("energy", "willmore"),
-            area_weight=None if weight is None else float(weight),
-            drop_flat_folds=bool(spec.get("drop_flat_folds", False)),
+            energy,
+            area_weight=weight,
+            drop_flat_folds=drop_flat_folds,
             directions=int(spec.get("directions", 20)),
             seed=int(spec.get("seed", 0)),
             time_limit=spec.get("time_limit", 1800.0),
