@@ -16,7 +16,10 @@ exactly
 :func:`explore_face` takes an optimal simplex basis (``solve_lp(...,
 keep_basis=True)``), computes ``y`` exactly from it (``B^T y = c_B`` in
 rationals, with the costs taken as the exact rationals of their float64
-values, or as given), proves ``c.x* = L(y)`` in rationals, fixes the columns
+values, or as given; :func:`tumcheck.rational.refined_solve` does it for
+large bases), proves ``c.x* = L(y)`` in rationals (when floating point broke
+a tie the wrong way, :func:`tumcheck.exact_simplex.exact_primal_simplex`
+first finishes the simplex method in rationals), fixes the columns
 with ``d_j != 0`` at ``b_j`` and finds the vertices of ``F``:
 
 * **complete enumeration** when ``F`` is small: the equations on the free
