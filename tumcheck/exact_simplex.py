@@ -43,7 +43,7 @@ from fractions import Fraction
 import numpy as np
 import scipy.sparse as sp
 
-from tumcheck.rational import exact_matvec, refined_solve
+from tumcheck.rational import RefinedSolver, exact_matvec
 from tumcheck.solve import BASIS_BASIC, BASIS_LOWER, BASIS_UPPER, Model
 
 __all__ = ["ExactSimplexResult", "exact_primal_simplex", "MAX_PIVOTS"]
@@ -74,14 +74,13 @@ def _basis_matrix(A: sp.csc_array, cols: np.ndarray, rows: np.ndarray) -> sp.csc
     return sp.hstack([A[:, cols], slack], format="csc")
 
 
-def _reduced_costs(A: sp.csc_array, cost: list[Fraction], y: list[Fraction]) -> list[Fraction]:
-    """``d = c - A^T y`` exactly (Python integers over a common denominator)."""
-    common = math.lcm(*{v.denominator for v in y}, *{c.denominator for c in cost})
-    Y = np.array([v.numerator * (common // v.denominator) for v in y], dtype=object)
-    products = exact_matvec(sp.csr_array(A.T), Y)
-    return [
-        Fraction(c.numerator * (common // c.denominator) - int(p), common) for c, p in zip(cost, products, strict=True)
-    ]
+def _reduced_cost_signs(AT: sp.csr_array, cost: np.ndarray, cost_scale: int, y: list[Fraction]) -> np.ndarray:
+    """The signs of ``d = c - A^T y``, exactly: ``cost`` holds ``c * cost_scale`` as Python integers."""
+    scale = math.lcm(*{v.denominator for v in y})
+    Y = np.array([v.numerator * (scale // v.denominator) for v in y], dtype=object)
+    # d * cost_scale * scale = cost * scale - (A^T Y) * cost_scale, all integers
+    scaled = cost * scale - exact_matvec(AT, Y) * cost_scale
+    return (scaled > 0).astype(np.int8) - (scaled < 0).astype(np.int8)
 
 
 def exact_primal_simplex(
@@ -99,6 +98,10 @@ def exact_primal_simplex(
     col_status = np.array(basis[0], dtype=np.int8).copy()
     row_status = np.array(basis[1], dtype=np.int8).copy()
     cost = [Fraction(c) for c in cost]
+    cost_scale = math.lcm(*{c.denominator for c in cost})
+    cost_integers = np.array([c.numerator * (cost_scale // c.denominator) for c in cost], dtype=object)
+    AT = sp.csr_array(A.T)
+    movable = model.lower < model.upper
     pivots = 0
 
     def fail(message: str) -> ExactSimplexResult:
@@ -114,7 +117,8 @@ def exact_primal_simplex(
         nonbasic_value = np.where(col_status == BASIS_UPPER, model.upper, model.lower).astype(np.int64)
         nonbasic_value[cols] = 0
         rhs = model.rhs.astype(np.int64) - A @ nonbasic_value
-        xb = refined_solve(B, rhs.tolist())
+        solver = RefinedSolver(B)  # one factorization for the vertex, the dual and the direction
+        xb = solver.solve(rhs.tolist())
         if xb is None:
             return fail("the basis matrix gave no exact solution")
         x = {int(j): Fraction(int(v)) for j, v in enumerate(nonbasic_value) if v}
@@ -123,19 +127,13 @@ def exact_primal_simplex(
         slack = {int(i): v for i, v in zip(rows.tolist(), xb[len(cols) :], strict=True)}
         if any(v != 0 for v in slack.values()) or any(not lower[j] <= x[j] <= upper[j] for j in cols.tolist()):
             return fail("the basis is not primal feasible in exact arithmetic")
-        y = refined_solve(B.T, [cost[j] for j in cols.tolist()] + [Fraction(0)] * len(rows))
+        y = solver.solve([cost[j] for j in cols.tolist()] + [Fraction(0)] * len(rows), transpose=True)
         if y is None:
             return fail("the basis matrix gave no exact dual")
-        d = _reduced_costs(A, cost, y)
-        entering = next(
-            (
-                j
-                for j in range(n)
-                if lower[j] < upper[j]
-                and ((d[j] < 0 and col_status[j] == BASIS_LOWER) or (d[j] > 0 and col_status[j] == BASIS_UPPER))
-            ),
-            None,
-        )
+        sign = _reduced_cost_signs(AT, cost_integers, cost_scale, y)
+        wrong = movable & (((sign < 0) & (col_status == BASIS_LOWER)) | ((sign > 0) & (col_status == BASIS_UPPER)))
+        candidates = np.flatnonzero(wrong)
+        entering = int(candidates[0]) if candidates.size else None  # Bland: the least index enters
         x = {j: v for j, v in x.items() if v != 0}
         if entering is None:
             objective = sum((cost[j] * v for j, v in x.items()), Fraction(0))
@@ -145,7 +143,7 @@ def exact_primal_simplex(
         if pivots >= max_pivots:
             return fail(f"not exactly optimal after {max_pivots} pivots")
         j = entering
-        w = refined_solve(B, A[:, [j]].toarray().ravel().tolist())
+        w = solver.solve(A[:, [j]].toarray().ravel().tolist())
         if w is None:
             return fail("the basis matrix gave no exact direction")
         # x_j moves by +t (from lower) or -t (from upper); the basic variables by -/+ t w.

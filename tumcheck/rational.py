@@ -42,7 +42,7 @@ from fractions import Fraction
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["refined_solve", "exact_matvec"]
+__all__ = ["refined_solve", "RefinedSolver", "exact_matvec"]
 
 #: Bits gained per refinement step at most (the rounded digits must fit an int64 with room to spare).
 STEP_BITS = 40
@@ -80,23 +80,54 @@ def refined_solve(matrix, rhs: Sequence[int | float | Fraction], *, max_denomina
     ``max_denominator_bits`` bounds the denominators tried by the rational
     rounding when the solution is not of the form ``integer / (2^t s)``.
     """
-    from scipy.sparse.linalg import splu
+    return RefinedSolver(matrix).solve(rhs, max_denominator_bits=max_denominator_bits)
 
-    csr = sp.csr_array(matrix, dtype=np.int64)
+
+class RefinedSolver:
+    """One float LU factorization of a square integer matrix, for exact solves with it and its transpose.
+
+    >>> solver = RefinedSolver([[2, 1], [1, 3]])
+    >>> [str(v) for v in solver.solve([1, 0])], [str(v) for v in solver.solve([1, 0], transpose=True)]
+    (['3/5', '-1/5'], ['3/5', '-1/5'])
+    """
+
+    def __init__(self, matrix) -> None:
+        from scipy.sparse.linalg import splu
+
+        self.csr = sp.csr_array(matrix, dtype=np.int64)
+        n = self.csr.shape[0]
+        if self.csr.shape != (n, n):
+            raise ValueError(f"refined_solve needs a square matrix, got {self.csr.shape}")
+        self.n = n
+        self._transposed = None
+        self.lu = None
+        if n:
+            try:
+                self.lu = splu(sp.csc_array(self.csr, dtype=np.float64))
+            except RuntimeError:  # exactly singular in floating point
+                self.lu = None
+
+    def solve(self, rhs, *, transpose: bool = False, max_denominator_bits: int = 64):
+        """An exact solution of ``M z = rhs`` (``M^T z = rhs`` with ``transpose``), or ``None``."""
+        fractions = [Fraction(v) for v in rhs]
+        if len(fractions) != self.n:
+            raise ValueError(f"right-hand side has length {len(fractions)}, the matrix has {self.n} rows")
+        if self.n == 0:
+            return []
+        if self.lu is None:
+            return None
+        if transpose and self._transposed is None:
+            self._transposed = sp.csr_array(self.csr.T)
+        csr = self._transposed if transpose else self.csr
+        return _refine(csr, self.lu, "T" if transpose else "N", fractions, max_denominator_bits)
+
+
+def _refine(csr, lu, trans, fractions, max_denominator_bits):
+    """The refinement loop of the module docstring for ``csr z = fractions``, ``lu`` factoring ``csr`` (or its
+    transpose, ``trans="T"``)."""
     n = csr.shape[0]
-    if csr.shape != (n, n):
-        raise ValueError(f"refined_solve needs a square matrix, got {csr.shape}")
-    fractions = [Fraction(v) for v in rhs]
-    if len(fractions) != n:
-        raise ValueError(f"right-hand side has length {len(fractions)}, the matrix has {n} rows")
-    if n == 0:
-        return []
     scale = math.lcm(*{f.denominator for f in fractions})
     target = np.array([f.numerator * (scale // f.denominator) for f in fractions], dtype=object)
-    try:
-        lu = splu(sp.csc_array(csr, dtype=np.float64))
-    except RuntimeError:  # exactly singular in floating point
-        return None
     x = np.zeros(n, dtype=object)
     residual = target.copy()
     if max(abs(int(v)) for v in residual.tolist()).bit_length() > 1000:
@@ -108,7 +139,7 @@ def refined_solve(matrix, rhs: Sequence[int | float | Fraction], *, max_denomina
     for _ in range(MAX_STEPS):
         if size == 0.0:
             return [Fraction(int(v), scale << shift) for v in x.tolist()]
-        w = lu.solve(_to_floats(residual))
+        w = lu.solve(_to_floats(residual), trans=trans)
         if not np.all(np.isfinite(w)):
             return None
         top = float(np.max(np.abs(w)))
