@@ -148,6 +148,7 @@ def exact_outside_pricing(
     inside: np.ndarray,
     *,
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
+    settled_edges: bool = True,
 ) -> OutsidePricing:
     """Price every quadrangle not in ``inside`` (canonical ids) exactly for the rational row duals ``y``.
 
@@ -160,7 +161,10 @@ def exact_outside_pricing(
     restricted model's point is optimal for ``y`` there
     (:func:`tumcheck.faces.explore_face`), ``negative == 0`` proves it optimal
     for the whole dictionary; ``zero`` counts the other columns of the full
-    optimal face.
+    optimal face.  ``settled_edges=False`` skips the edges where ``d_q = c_q``
+    (none of them can be negative when the costs are not): ``negative`` and
+    ``least`` are then those of the other edges, ``zero`` and ``quadrangles``
+    count only them (a quick round of a certification loop).
 
     >>> from tumcheck.boundary import parse_boundary
     >>> from tumcheck.lattice import TriangleSpace
@@ -201,7 +205,8 @@ def exact_outside_pricing(
             keep &= inside[position] != ids
         return c, keep
 
-    for fan in fans.fan_blocks(np.flatnonzero(nonempty & ~touched), block_pairs):
+    settled = np.flatnonzero(nonempty & ~touched) if settled_edges else np.zeros(0, dtype=np.int64)
+    for fan in fans.fan_blocks(settled, block_pairs):
         c, keep = outside(fan)
         values = c[keep]
         priced += values.size

@@ -168,7 +168,10 @@ def explore_colgen_face(
                 message = f"restricted face: {dual.message}"
                 return ColgenFace(False, message, dual, None, lp, colgen, dictionary_columns, rounds, added, timings)
             t0 = time.perf_counter()
-            pricing = exact_outside_pricing(fans, costs, dual.dual, ids)
+            # the edges where d_q = c_q >= 0 cannot hold a negative column: counted only once, at the end
+            pricing = exact_outside_pricing(fans, costs, dual.dual, ids, settled_edges=False)
+            if pricing.proves_optimal:
+                pricing = exact_outside_pricing(fans, costs, dual.dual, ids)
             timings["exact_pricing"] = timings.get("exact_pricing", 0.0) + time.perf_counter() - t0
             if pricing.proves_optimal:
                 break
