@@ -1048,14 +1048,19 @@ def face_hunt_data(records: Iterable[dict]) -> dict:
             )
         instances.append(row)
     explored = [r for r in instances if r.get("face")]
+
+    def determined(r: dict) -> bool:
+        # a restricted face (column generation) says nothing about the whole LP until it is certified
+        return bool(r["face"]["success"] and r.get("certified", True))
+
     totals = {
         "instances": len(instances),
         "bad_input": sum(r["status"] == "bad_input" for r in instances),
         "lp_optimal": sum(r["status"] == "optimal" for r in instances),
         "faces_explored": len(explored),
-        "complete": sum(r["face"]["complete"] and r["face"]["success"] for r in explored),
-        "sampled": sum(not r["face"]["complete"] and r["face"]["success"] for r in explored),
-        "not_determined": sum(not r["face"]["success"] for r in explored),
+        "complete": sum(r["face"]["complete"] and determined(r) for r in explored),
+        "sampled": sum(not r["face"]["complete"] and determined(r) for r in explored),
+        "not_determined": sum(not determined(r) for r in explored),
         "with_fractional_vertex": sum(r["face"]["fractional_vertices"] > 0 for r in explored),
         "ilp_equals_lp_proved": sum(r["ilp_equals_lp"] for r in explored),
         "largest_n_cols": max((r["n_cols"] for r in explored), default=0),
