@@ -143,22 +143,34 @@ def test_cli_sweep_hunt_faces_builds_the_face_grid():
 
 def test_the_fig5_unperturbed_data_backs_its_write_up():
     import json
+    import re
     from pathlib import Path
 
     proofs = Path(__file__).resolve().parent.parent / "proofs"
     data = json.loads((proofs / "data" / "fig5-unperturbed.json").read_text())
     explored = [r for r in data["instances"] if r.get("face")]
-    assert explored and all(r["status"] == "optimal" for r in explored)
-    # An "ILP = LP" row is backed by an integral optimal vertex on an exactly determined face.
-    assert all(r["face"]["success"] and r["face"]["integral_vertices"] > 0 for r in explored if r["ilp_equals_lp"])
+    assert explored and all(r["status"] in ("optimal", "uncertified") for r in explored)
+    # An "ILP = LP" row is backed by an integral optimal vertex on an exactly determined (and, through
+    # column generation, certified) face.
+    for r in explored:
+        if r["ilp_equals_lp"]:
+            assert r["face"]["success"] and r["face"]["integral_vertices"] > 0 and r.get("certified", True)
     for level, totals in data["levels"].items():
         rows = [r for r in explored if r["level"] == level]
         assert totals["faces_explored"] == len(rows)
         assert totals["with_fractional_vertex"] == sum(r["face"]["fractional_vertices"] > 0 for r in rows)
+    assert any(r["n_cols"] >= 10_000_000 and r.get("certified") for r in explored)  # the hunt reaches 10 M
     text = (proofs / "fig5-unperturbed.md").read_text()
-    assert "data/fig5-unperturbed.json" in text and "reproduced in one sense and not in the other" in text
-    # The faces with a fractional vertex are the ones whose tie certificates the write-up cites, and they exist.
+    assert "data/fig5-unperturbed.json" in text and "is reproduced" in text
+    # Every certificate the write-up names exists; a fractional face without an integral vertex found is
+    # the strict gap, whose certificate is for that very instance.
+    for name in re.findall(r"`((?:tie|gap)-[\w-]+\.json)`", text):
+        assert (proofs / name).exists(), name
     fractional = [r for r in explored if r["face"]["fractional_vertices"]]
-    assert len(fractional) == 1 and fractional[0]["ilp_equals_lp"]
-    for name in ("tie-outward-square-331-k6-0.json", "tie-outward-square-331-k6-1.json"):
-        assert name in text and (proofs / name).exists()
+    assert fractional
+    gaps = {
+        json.dumps(json.loads(p.read_text())["instance"].get("spec"), sort_keys=True) for p in proofs.glob("gap-*.json")
+    }
+    for r in fractional:
+        if not r["ilp_equals_lp"]:
+            assert json.dumps(r["spec"], sort_keys=True) in gaps
