@@ -48,7 +48,7 @@ from tumcheck.solve import BASIS_LOWER, SolveResult, solve_lp
 __all__ = ["ColgenFace", "explore_colgen_face", "MAX_CERTIFY_ROUNDS"]
 
 #: Rounds of "add the negative columns, re-solve, re-explore" before giving up on the certificate.
-MAX_CERTIFY_ROUNDS = 20
+MAX_CERTIFY_ROUNDS = 60
 
 
 @dataclass
