@@ -44,6 +44,7 @@ from typing import Any
 import numpy as np
 
 from tumcheck.errors import InputError
+from tumcheck.faces import reduced_costs  # the one exact reduced-cost routine
 from tumcheck.files import write_text
 from tumcheck.lattice import TriangleSpace
 from tumcheck.solve import (
@@ -705,23 +706,6 @@ class FractionalCheck:
     support_rank: int | None = None
 
 
-def _reduced_costs(model: Model, cost: Sequence[Fraction], y: Sequence[Fraction]) -> list[Fraction]:
-    """``d = cost - D^T y`` exactly, with a common denominator and Python integers."""
-    from math import lcm
-
-    common = lcm(*(v.denominator for v in y), *(c.denominator for c in cost))
-    Y = np.array([int(v * common) for v in y], dtype=object)
-    A = model.matrix.matrix.tocsc()
-    indptr, indices, data = A.indptr, A.indices, A.data.astype(np.int64)
-    # Column sums of data * Y[indices], exactly, via object-dtype reduceat.
-    contributions = data.astype(object) * Y[indices]
-    sums = np.zeros(model.n_cols, dtype=object)
-    nonempty = np.flatnonzero(np.diff(indptr) > 0)
-    if nonempty.size:
-        sums[nonempty] = np.add.reduceat(contributions, indptr[nonempty])
-    return [Fraction(int(c * common) - int(s), common) for c, s in zip(cost, sums, strict=True)]
-
-
 def _check_optimality(
     model: Model, cost: Sequence[Fraction], vertex: dict[int, Fraction], y: Sequence[Fraction]
 ) -> FractionalCheck:
@@ -741,7 +725,7 @@ def _check_optimality(
         if activity != int(model.rhs[i]):
             reasons.append(f"row {model.row_label(i)}: D x = {activity}, r' = {int(model.rhs[i])}")
             break
-    d = _reduced_costs(model, cost, y)
+    d = reduced_costs(model, cost, y)
     bound = sum((y[i] * int(model.rhs[i]) for i in np.flatnonzero(model.rhs)), Fraction(0))
     bound += sum((min(dj * int(lower[j]), dj * int(upper[j])) for j, dj in enumerate(d) if dj), Fraction(0))
     objective = sum((cost[j] * v for j, v in vertex.items()), Fraction(0))
@@ -823,7 +807,7 @@ def verify_fractional_certificate(certificate: dict | str | Path) -> FractionalC
         reasons.append("a fractional entry is not basic")
     if any(y[i] != 0 for i in basic_rows):
         reasons.append("a basic row has a nonzero dual")
-    d = _reduced_costs(model, cost, y)
+    d = reduced_costs(model, cost, y)
     nonzero_basic = [j for j in basic_cols if d[j] != 0]
     if nonzero_basic:
         reasons.append(f"basic column {nonzero_basic[0]} has reduced cost {d[nonzero_basic[0]]} != 0")
