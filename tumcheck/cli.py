@@ -143,7 +143,12 @@ def _add_sweep(sub) -> None:
     phase.add_argument("--cmr-time-limit", type=float, default=30.0, help="seconds per CMR run (default 30)")
     _add_sweep_options(phase)
     hunt = kinds.add_parser("hunt", help="the fractional-vertex hunt: one LP per task")
-    hunt.add_argument("--level", choices=["small", "default", "large", "huge"], default="small", help="triangle spaces")
+    hunt.add_argument(
+        "--level",
+        choices=["small", "default", "large", "huge"],
+        default="small",
+        help="triangle spaces (huge: the face hunt only, --faces)",
+    )
     hunt.add_argument("--seeds", type=int, default=4, help="perturbation seeds per grid point")
     hunt.add_argument("--base-seed", type=int, default=0, help="the seeds are BASE .. BASE + SEEDS - 1")
     hunt.add_argument(
@@ -671,13 +676,8 @@ def _run_solve(args) -> int:
     max_memory = _memory_limit(args)
     if args.method != "colgen":
         check_memory(estimate, max_memory)
-    # Read the boundary before printing anything, so that bad input is one line.
+    # Read the boundary and check every option before printing anything, so that bad input is one line.
     boundary = hunt_boundary(space, args.boundary, args.conormal)
-    if args.method == "colgen":
-        print(f"{space}: the full model would need {estimate}; column generation builds only its region")
-    else:
-        print(f"{space}: expected {estimate}")
-    print(boundary)
     progress = args.progress or (not args.quiet and estimate.n_cols > _AUTO_PROGRESS_COLUMNS)
     energy = "area" if args.formulation == "B" else args.energy
     growth = {
@@ -696,6 +696,12 @@ def _run_solve(args) -> int:
         raise InputError("--explore-face N (N >= 0) explores the LP relaxation's face: without --ilp, formulation D")
     if args.explore_face is not None and args.method != "colgen":
         growth["keep_basis"] = True  # the full model's basis, for the face (column generation keeps its own)
+    # Every option is checked: now the plan is printed.
+    if args.method == "colgen":
+        print(f"{space}: the full model would need {estimate}; column generation builds only its region")
+    else:
+        print(f"{space}: expected {estimate}")
+    print(boundary)
     result = solve_by_method(
         space,
         boundary,
