@@ -78,6 +78,8 @@ SWEEP_GROWTHS = [(6, 2), (3, 2), (2, 6), (1, 4), (0, 4), (0, 8)]
 # The flat optimum keeps the region small; with conormal "up" the region of a box this tall grows too
 # large (see the module docstring of tumcheck.colgen and the report).
 BEYOND_MEMORY = ((4, 4, 16), 36, "rect:4x4", "inward", "willmore+area")
+# Ten times more quadrangles (1.6e10) in the same box: every edge the box holds (its diagonal has length^2 288).
+BEYOND_MEMORY_10X = ((4, 4, 16), 288, "rect:4x4", "inward", "willmore+area")
 PROOFS = Path(__file__).resolve().parent.parent / "proofs"
 
 
@@ -116,6 +118,7 @@ def run_colgen(
     energy="willmore",
     flat_depth=6,
     partners_per_leak=2,
+    extension="area",
 ) -> dict:
     from tumcheck.boundary import parse_boundary
     from tumcheck.colgen import full_d_bytes, solve_colgen
@@ -131,6 +134,7 @@ def run_colgen(
         time_limit=time_limit,
         flat_depth=flat_depth,
         partners_per_leak=partners_per_leak,
+        extension=extension,
     )
     total = time.perf_counter() - start
     details = result.details
@@ -219,10 +223,11 @@ def compare(
     growth=(6, 2),
     statistic="median",
     clp=True,
+    extension="area",
 ) -> dict:
     print(
         f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}; "
-        f"colgen flat_depth {growth[0]}, partners_per_leak {growth[1]}"
+        f"colgen flat_depth {growth[0]}, partners_per_leak {growth[1]}, extension {extension}"
     )
     print(f"  machine: {machine_load()}")
     colgen = best_of(
@@ -238,6 +243,7 @@ def compare(
             None,
             energy,
             *growth,
+            extension,
             timeout=timeout,
         ),
         statistic,
@@ -406,7 +412,15 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--growth-sweep", action="store_true", help="only colgen, under six growth settings on five instances"
     )
-    parser.add_argument("--beyond-memory", action="store_true", help="only the space whose full D exceeds memory")
+    parser.add_argument(
+        "--beyond-memory", action="store_true", help="only the two spaces whose full D exceeds memory (1.6e9, 1.6e10)"
+    )
+    parser.add_argument(
+        "--extension",
+        choices=["area", "zero"],
+        default="area",
+        help="colgen's duals outside the region: a third of each triangle's cost (default), or 0",
+    )
     parser.add_argument("--final-pricing", choices=["exact", "full", "bound"], default="exact")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per solver and instance")
     parser.add_argument("--json", help="write all numbers here")
@@ -429,25 +443,29 @@ def main(argv=None) -> int:
         from tumcheck.colgen import full_d_bytes
         from tumcheck.lattice import TriangleSpace
 
-        shape, m, boundary, conormal, energy = BEYOND_MEMORY
-        sizes = full_d_bytes(TriangleSpace(shape, m))
-        print(
-            f"space {shape}, max_edge_sq {m}: {sizes['quadrangles']} quadrangles; the full D would take "
-            f"{sizes['csc_int64'] / 1e9:.1f} GB as scipy CSC (int64 indices, {sizes['nnz']} nonzeros > 2^31), "
-            f"{sizes['csc_compact'] / 1e9:.1f} GB in the most compact CSC (int32 rows), plus "
-            f"{sizes['quadrangle_arrays'] / 1e9:.1f} GB of quadrangle arrays to generate it"
-        )
-        report["beyond_memory"] = compare(
-            shape,
-            m,
-            boundary,
-            conormal,
-            timeout=args.timeout,
-            final_pricing=args.final_pricing,
-            peers=False,
-            energy=energy,
-            growth=growth,
-        )
+        report["beyond_memory"] = []
+        for shape, m, boundary, conormal, energy in (BEYOND_MEMORY, BEYOND_MEMORY_10X):
+            sizes = full_d_bytes(TriangleSpace(shape, m))
+            print(
+                f"\nspace {shape}, max_edge_sq {m}: {sizes['quadrangles']} quadrangles; the full D would take "
+                f"{sizes['csc_int64'] / 1e9:.1f} GB as scipy CSC (int64 indices, {sizes['nnz']} nonzeros > 2^31), "
+                f"{sizes['csc_compact'] / 1e9:.1f} GB in the most compact CSC (int32 rows), plus "
+                f"{sizes['quadrangle_arrays'] / 1e9:.1f} GB of quadrangle arrays to generate it"
+            )
+            report["beyond_memory"].append(
+                compare(
+                    shape,
+                    m,
+                    boundary,
+                    conormal,
+                    timeout=args.timeout,
+                    final_pricing=args.final_pricing,
+                    peers=False,
+                    energy=energy,
+                    growth=growth,
+                    extension=args.extension,
+                )
+            )
     else:
         options = {
             "timeout": args.timeout,
@@ -456,6 +474,7 @@ def main(argv=None) -> int:
             "repeats": args.repeats,
             "statistic": args.statistic,
             "clp": not args.no_clp,
+            "extension": args.extension,
         }
         instance = DEFAULT
         if args.instance:

@@ -215,3 +215,62 @@ def test_every_master_is_a_relaxation_and_the_last_one_is_exact():
     assert len(bounds) > 1 and all(b <= full.objective + 1e-9 for b in bounds)
     assert bounds[-1] == pytest.approx(full.objective, rel=1e-9)
     assert result.details["lower_bound"] == pytest.approx(full.objective, rel=1e-9)
+
+
+# ------------------------------------------------------ duals outside the region
+AREA_CASES = [
+    ((3, 3, 2), 5, "rect:2x2", "up", "willmore+area", 1.0),
+    ((3, 3, 2), 5, "rect:2x2", "inward", "willmore+area", 0.25),
+    ((2, 2, 2), 3, "circle:1", "up", "willmore+area", 3.0),
+    ((3, 2, 1), 5, "rect:2x1+1+0", "up", "area", 1.0),
+]
+
+
+@pytest.mark.parametrize("shape, max_edge_sq, spec, conormal, energy, weight", AREA_CASES)
+def test_area_extension_is_a_dual_proof_over_the_whole_dictionary(shape, max_edge_sq, spec, conormal, energy, weight):
+    # Outside the region every flag carries a third of its triangle's cost. Check, independently of the
+    # pricing code, that these duals are feasible for every column of the full model and that their
+    # Lagrangian bound meets the objective; and that both extensions give HiGHS's optimum.
+    space = TriangleSpace(shape, max_edge_sq)
+    boundary = parse_boundary(space, spec, conormal)
+    model = build_model(space, boundary, energy, area_weight=weight)
+    full = solve_lp(model)
+    results = {
+        extension: solve_colgen(space, boundary, energy, area_weight=weight, extension=extension)
+        for extension in ("area", "zero")
+    }
+    for result in results.values():
+        assert result.status == "optimal"
+        assert abs(result.objective - full.objective) <= 1e-9 * max(1.0, abs(full.objective))
+    area = results["area"]
+    y = area.details["duals"]
+    outside = np.repeat(~np.isin(np.arange(space.n_oriented), area.details["region"]), 3)
+    assert outside.any() or energy == "area"  # with free quadrangles this small box is generated whole
+    np.testing.assert_allclose(y[outside], np.repeat(model.cost[: space.n_oriented] / 3, 3)[outside], rtol=0, atol=0)
+    matrix = model.matrix.matrix.tocsc().astype(np.float64)
+    reduced = model.cost - matrix.T @ y
+    free = np.ones(model.n_cols, dtype=bool)
+    free[model.fixed] = False
+    used = np.zeros(model.n_cols, dtype=bool)  # columns at their upper bound may price below 0
+    used[area.triangles] = True
+    used[space.n_oriented + area.details["quadrangle_ids"][area.quadrangles]] = True
+    assert reduced[free & ~used].min() >= -1e-9
+    bound = y @ model.rhs + reduced[model.fixed].sum() + np.minimum(reduced[free], 0).sum()
+    assert abs(bound - area.objective) <= 1e-9 * max(1.0, abs(area.objective))
+
+
+def test_area_extension_keeps_the_region_near_the_surface():
+    # Leaks now cost a third of the outside triangle's area, so fewer triangles join (README, performance).
+    space = TriangleSpace((4, 4, 4), 9)
+    boundary = parse_boundary(space, "rect:4x4", "inward")
+    regions = {
+        extension: solve_colgen(space, boundary, "willmore+area", extension=extension).details["region_triangles"]
+        for extension in ("area", "zero")
+    }
+    assert regions["area"] < regions["zero"] / 2
+
+
+def test_unknown_extension_is_refused():
+    space = TriangleSpace((2, 2, 1), 2)
+    with pytest.raises(InputError, match="extension"):
+        solve_colgen(space, rectangle(space, 2, 2, conormal="up"), extension="geometric")

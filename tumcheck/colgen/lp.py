@@ -59,6 +59,7 @@ def solve_colgen(
     flat_depth: int = 6,
     partners_per_leak: int = 2,
     max_rounds: int = 100_000,
+    extension: Literal["area", "zero"] = "area",
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
     fans: EdgeFans | None = None,
 ) -> ColumnGenerationResult:
@@ -70,7 +71,7 @@ def solve_colgen(
     a :class:`~tumcheck.solve.SolveResult` on the restricted model (all
     triangles, the generated quadrangles) with the same exact integrality and
     vertex check as the HiGHS path; ``details`` holds ``rounds``,
-    ``region_triangles``, ``generated_quadrangles``, ``dictionary_quadrangles``,
+    ``region_triangles`` (``region``: their ids), ``generated_quadrangles``, ``dictionary_quadrangles``,
     ``quadrangle_ids`` (canonical ids of the model's quadrangles),
     ``pricing_rounds`` (dictionary-wide pricing passes; more than one when one
     found negative columns, e.g. for costs below 0), ``final_pricing``
@@ -101,7 +102,10 @@ def solve_colgen(
     costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     rhs = rhs_d(boundary)
     fixed = boundary.fixed_triangles
-    master = RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak)
+    if extension not in ("area", "zero"):
+        raise InputError(f"unknown extension {extension!r}: expected 'area' or 'zero'")
+    outside = costs.triangle / 3.0 if extension == "area" else None
+    master = RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak, outside)
     master.add_triangles(fixed)
     timings["setup"] = time.perf_counter() - start
 
@@ -208,6 +212,7 @@ def solve_colgen(
     details: dict[str, Any] = {
         "rounds": rounds,
         "region_triangles": int(master.in_region.sum()),
+        "region": np.flatnonzero(master.in_region),
         "master_rows": int(master.row_flag.size),
         "master_columns": int(master.col_kind.size),
         "generated_quadrangles": int(len(ids)),

@@ -58,8 +58,10 @@ class RelaxedMaster:
         fixed: np.ndarray,
         flat_depth: int,
         partners_per_leak: int = 2,
+        extension: np.ndarray | None = None,
     ):
         self.fans, self.costs, self.rhs, self.fixed = fans, costs, rhs, fixed
+        self.extension = np.zeros(fans.space.n_oriented) if extension is None else np.asarray(extension, float)
         self.flat_depth = int(flat_depth)
         self.partners_per_leak = int(partners_per_leak)  # 1..MAX_PARTNERS_PER_LEAK, checked by solve_colgen
         space = fans.space
@@ -77,7 +79,7 @@ class RelaxedMaster:
         self.row_flag = GrowingArray(np.int64)
         self.frontier_col = GrowingArray(np.int64, fill=-1)
         self.frontier_tri = GrowingArray(np.int64, fill=-1)
-        self.candidates = CandidateLists(fans, costs)
+        self.candidates = CandidateLists(fans, costs, self.extension)
         self.col_kind = GrowingArray(np.int8)
         self.col_ref = GrowingArray(np.int64)
         self.simplex_iterations = 0
@@ -288,6 +290,7 @@ class RelaxedMaster:
         return rows[x[cols[rows]] > tolerance]
 
     def full_duals(self, y: np.ndarray) -> np.ndarray:
-        full = np.zeros(len(self.row_of))
+        """The master's duals ``y`` on the region's flags, the extension on every other flag."""
+        full = np.repeat(self.extension, 3)
         full[self.row_flag.view] = y
         return full

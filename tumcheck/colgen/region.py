@@ -113,8 +113,11 @@ def flat_closure(
 class CandidateLists:
     """Per master row: the ``CANDIDATES`` cheapest outside partners of its flag, and a pointer to the head."""
 
-    def __init__(self, fans: EdgeFans, costs: QuadrangleCosts) -> None:
+    def __init__(self, fans: EdgeFans, costs: QuadrangleCosts, extension: np.ndarray | None = None) -> None:
         self.fans, self.costs = fans, costs
+        # The outside dual of each triangle's flags (:mod:`tumcheck.colgen.master`): a partner behind a
+        # quadrangle costs its weight plus this.
+        self.extension = np.zeros(fans.space.n_oriented) if extension is None else extension
         self.triangle = GrowingArray(np.int64, width=CANDIDATES, fill=-1)
         self.cost = GrowingArray(np.float64, width=CANDIDATES, fill=np.inf)
         self.pointer = GrowingArray(np.int64)
@@ -131,9 +134,10 @@ class CandidateLists:
         self, rows: np.ndarray, pairs: PairBlock, partner: np.ndarray, cost: np.ndarray, in_region: np.ndarray
     ) -> None:
         """Store the ``CANDIDATES`` cheapest partners outside the region of each row (``pairs.source`` indexes
-        ``rows``)."""
+        ``rows``), by weight ``cost`` plus the partner's :attr:`extension`."""
         outside = ~in_region[partner]
-        source, partner, cost = pairs.source[outside], partner[outside], cost[outside]
+        source, partner = pairs.source[outside], partner[outside]
+        cost = cost[outside] + self.extension[partner]
         # By source, then cost (ties in any fixed order): a quicksort on cost, then a stable sort on source,
         # a radix sort when it fits in 16 bits; three times faster than lexsort here.
         order = np.argsort(cost)
@@ -170,7 +174,7 @@ class CandidateLists:
             self.fill(refill, pairs, partner, self.costs.pair_costs(pairs), in_region)
 
     def head(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The cheapest outside partner of each row, its weight, and whether it exists."""
+        """The cheapest outside partner of each row, its weight plus extension, and whether it exists."""
         pointer = self.pointer.data[rows]
         tri = self.triangle.data[rows, np.minimum(pointer, CANDIDATES - 1)]
         cost = self.cost.data[rows, np.minimum(pointer, CANDIDATES - 1)]
