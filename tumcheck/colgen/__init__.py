@@ -28,33 +28,50 @@ exact integrality check) and nothing in :mod:`tumcheck.solve` depends on it;
 Master problem
 --------------
 A *region* ``R`` of oriented triangles (at first the conormal triangles ``J``)
-carries the rows of its flags; the master (:mod:`~tumcheck.colgen.master`)
-holds the columns among them and one **frontier column** per flag ``f`` of
-``R``, cost ``m_f`` = the least weight of a quadrangle joining ``f`` to a
-triangle outside ``R``, standing for all those quadrangles at once with the
-outside rows dropped.  So the master is a **relaxation** of eq. (9), and its
-dual satisfies ``y_f >= -m_f``: with ``y = 0`` on the rows outside ``R``
-every quadrangle leaving ``R`` has reduced cost ``w_q + y_f >= m_f + y_f >=
-0``.  A frontier column with ``x > 0`` (a leak) says where the surface leaves
-``R``; the region grows there (:mod:`~tumcheck.colgen.region`) and HiGHS
-re-solves from the previous basis.
+carries the rows of its flags; every flag ``b`` outside ``R`` gets a fixed
+dual ``y_hat_b``, the **extension** (below).  The master
+(:mod:`~tumcheck.colgen.master`) holds the columns among the region's
+triangles and one **frontier column** per flag ``f`` of ``R``, cost ``m_f`` =
+the least ``w_q + y_hat_b`` over the quadrangles ``q`` joining ``f`` to a flag
+``b`` of a triangle outside ``R``, standing for all those quadrangles at once
+with the outside rows dropped.  Its dual satisfies ``y_f >= -m_f``, so every
+quadrangle leaving ``R`` has reduced cost ``w_q + y_f + y_hat_b >= m_f + y_f
+>= 0``.  A frontier column with ``x > 0`` (a leak) says where the surface
+leaves ``R``; the region grows there (:mod:`~tumcheck.colgen.region`) and
+HiGHS re-solves from the previous basis.
+
+The extension must be feasible for the columns that lie wholly outside:
+``y_hat_1 + y_hat_2 + y_hat_3 <= c_T`` for an outside triangle and
+``w_q + y_hat_a + y_hat_b >= 0`` for an outside quadrangle.  Then the master
+is a **relaxation** of eq. (9): for a feasible ``x`` of (9), multiply each
+outside row (right-hand side 0) by ``y_hat`` and sum, which gives
+``sum_leaving y_hat_b x_q = sum_T (y_hat_1 + y_hat_2 + y_hat_3) x_T -
+sum_outside (y_hat_a + y_hat_b) x_q <= sum_T c_T x_T + sum_outside w_q x_q``;
+so putting on the frontier column of ``f`` the flow of ``x`` from ``f`` to
+the outside costs no more than ``x`` itself.  ``extension="area"`` (the
+default) takes ``y_hat = c_T / 3`` on each flag of ``T``: the outside
+triangles then price at exactly 0, the outside quadrangles at ``w_q + (c_a
++ c_b) / 3 >= 0``, and a leak costs at least a third of the area weight of
+the triangle it enters, where ``y_hat = 0`` (``extension="zero"``) let it
+enter a flat sheet for free.
 
 Stopping proof
 --------------
 When no frontier column is used, a **final pricing round** streams over every edge of the
-dictionary with ``y`` = the master's duals on ``R`` and 0 elsewhere and
+dictionary with ``y`` = the master's duals on ``R`` and the extension elsewhere and
 computes the reduced cost ``d_q = w_q + y_a + y_b`` of every quadrangle
 (HiGHS's convention ``d = c - A^T y``; D has ``-1`` in both rows of a
 quadrangle) and ``d_T = c_T - y_{3T} - y_{3T+1} - y_{3T+2}`` of every triangle.
 If the minimum is ``>= -pricing_tolerance`` then the master point, padded with
 zeros, is feasible for (9) (no frontier column in use, every row outside ``R``
 reads ``0 = 0``), ``y`` is dual feasible for all of (9) within the tolerance and
-complementary to it, so the point is optimal for (9).  The round also returns
+complementary to it (every column outside has ``x = 0``), so the point is
+optimal for (9).  The round also returns
 the Lagrangian bound ``L(y) = y.r' + sum_j min(d_j l_j, d_j u_j)`` over all
 columns, a lower bound on (9) for any ``y``.  An edge needs no enumeration
 when its bound ``d_q >= (least weight) + (min y_plus + min y_minus)`` is
-``>= 0`` (the Willmore and area weights are ``>= 0``; with ``y = 0`` outside
-``R`` this holds for most edges) and not below the least reduced cost found
+``>= 0`` (the Willmore and area weights are ``>= 0``; with ``y_hat >= 0``
+outside ``R`` this holds for most edges) and not below the least reduced cost found
 elsewhere: its quadrangles can change neither the minimum nor the bound.  The
 default ``final_pricing="exact"`` skips exactly those and reports the same
 minimum, column and bound as ``"full"``, which enumerates every quadrangle;
@@ -63,65 +80,45 @@ bound of it (:func:`price_dictionary`).
 
 Growth and limits
 -----------------
-The frontier cost ignores what lies behind the outside triangle, and a flat
-continuation costs nothing: a surface can leak into a flat sheet for free
-until the sheet reaches the walls of the box.  So the region covers the
-surface's neighbourhood *and* the flat sheets leaving it: it grows slowly
-with ``max_edge_sq`` (the dictionary grows with ``k_e**2``) but quickly with
-the box.  In dual terms: the proof sets ``y = 0`` outside the region, so a
-border flag with a flat partner outside needs ``y_f >= 0``, while the flags
-along the surface carry duals of both signs; a negative ``y_a`` forces
-``y_b >= -y_a`` on its flat partners (``d_q = y_a + y_b >= 0``; ``>= -w_q``
-on nearly flat ones, which absorb only ``w_q``), and unused triangles
-(``y_1 + y_2 + y_3 <= c_T``) pass the demand on across flat and nearly flat
-sheets until enough weight has absorbed it.  In ``(6, 6, 2)`` with the square
-in a corner, the optimum uses 54 triangles, while the region held 18,577
-(before dominated quadrangles left the master; 20,539 now): half of them
-outside the square's footprint, 54 % oblique.
-``bench/bench_colgen.py --ladder`` measures both ladders (README, performance
-table); on the 4 x 4 square with conormal ``up`` the region is 3,855 triangles
-in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million quadrangles) and 16,820 at
-``max_edge_sq`` 24 (12.6 million), where the full model's simplex is 18 times
-slower; but in a ``(6, 6, 2)`` box at ``max_edge_sq`` 9 it is 20,539
-triangles, and HiGHS on the full model is only 2.2 times slower.  With the
-area energy alone (all quadrangle costs 0) every frontier column is free and
-the whole dictionary is generated.
-
-The flat continuations are what floods the sheets: with ``flat_depth=0`` (and
-``partners_per_leak=4`` against the extra rounds) the region of that
-``(6, 6, 2)`` box stays at 5,590 triangles (about 2,400 of them carry a
-nonzero dual at the end; about 4,200 do with the defaults), and the solve is
-2.6 times faster.  With that growth the region stops growing with the box:
-2,150 / 4,115 / 5,590 / 5,618 / 5,665 triangles from ``(4, 4, 2)`` to
-``(8, 8, 2)``, so its ratio to HiGHS grows (4.1x to 8.3x, README) where the
-default's falls (5x, 3.5x, 2.2x).  In the ``(4, 4, 2)`` box, where the sheets
-are short, the extra rounds (32 against 8; each HiGHS re-solve costs about
-0.5 microseconds per master column even when nothing changed) make it slower,
-and along ``max_edge_sq`` too (1.00 s against 0.88 s at 12, 2.09 s against
-1.52 s at 16), so the defaults stay.
+The frontier cost ignores what lies behind the outside triangle beyond its
+extension.  With the Willmore energy alone every triangle costs 0, so the
+extension is 0 and a flat continuation costs nothing: a surface can leak into
+a flat sheet for free until the sheet reaches the walls of the box.  So the
+region covers the surface's neighbourhood *and* the flat sheets leaving it:
+it grows slowly with ``max_edge_sq`` (the dictionary grows with ``k_e**2``)
+but quickly with the box.  On the 4 x 4 square with conormal ``up`` it is
+3,959 triangles in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million
+quadrangles) and 20,068 in ``(6, 6, 2)``, where HiGHS on the full model is
+only 2.2 times slower; ``flat_depth=0, partners_per_leak=4`` keeps it at
+5,485 there (the README's performance table has both ladders).  With an
+area term the extension prices those leaks: on the beyond-memory space
+``(4, 4, 16)`` at ``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,
+``willmore+area``) the region is 2,548 triangles after 2 rounds, against
+about 190,000 after 41 rounds with ``extension="zero"``.
 
 Duals outside the region
 ------------------------
-A proof over a smaller region would need duals ``y_hat`` on the outside
-flags with every outside triangle (``sum y_hat <= c_T``), every outside
-quadrangle and every quadrangle leaving the region (``w_q + y_a + y_hat_b >=
-0``) of reduced cost ``>= 0``.  Two structural facts limit cheap choices.
-A *gauge* ``y_hat = +-(psi(head) - psi(tail))`` from any potential ``psi`` on
-the lattice points lies in the kernel of D's transpose: it changes no reduced
-cost, and put into the frontier costs it gives a master equivalent to this
-one (same leaks).  And on a flat sheet every outside triangle and every flat
-pair must have reduced cost ``>= 0`` with ``c = w = 0``, which ties the values
-of neighbouring flags together, so a demand ``y_hat_b > 0`` at the border is
-carried across the sheet rather than absorbed.
-``bench/probe_extended_duals.py`` measures three extensions of the duals of
-a restricted master (no frontier columns) on the headline instance: ``0``,
+For the Willmore energy alone no fixed extension helps: an outside triangle
+needs ``y_hat_1 + y_hat_2 + y_hat_3 <= 0``, so a positive dual on the flag a
+leak enters must be paid by negative ones, which its flat partners must
+answer with positive ones (``y_hat_a + y_hat_b >= 0`` when ``w_q = 0``): the
+demand is carried across the sheet rather than absorbed, and a *gauge*
+``y_hat = +-(psi(head) - psi(tail))`` from a potential ``psi`` on the
+lattice points lies in the kernel of D's transpose (it changes no reduced
+cost, and put into the frontier costs it gives an equivalent master).
+``bench/probe_extended_duals.py`` measures three extensions of a restricted
+master's duals (no frontier columns) on the headline instance: ``0``,
 greedy demand propagation, and one potential per oriented lattice plane
 (difference constraints, Bellman-Ford).  None proves the optimum on regions
 of 54, 1,284 or 10,397 triangles around the optimum's support (least
-reduced cost -1.5 / -0.79 / -0.18 for the best of the three; the greedy
-propagation oscillates, and on the smallest region its demands grow, to a
-least reduced cost of -4.0 after 40 sweeps), whereas this module's relaxed
-master proves the optimum on 3,959 triangles with ``y_hat = 0``.
+reduced cost -1.5 / -0.79 / -0.18 for the best of the three).  Yet a proof
+with ``y_hat = 0`` on a much smaller region exists:
+``bench/probe_compact_duals.py`` solves for the optimal dual of the full
+model with the least distance-weighted L1 norm, and it is nonzero on 1,031
+of the 34,872 triangles of that instance (2,375 of 88,952 in ``(6, 6, 2)``),
+against the 3,959 (20,068) the region grows to.  So for this energy the
+limit is the relaxation's free leaks, which guide the growth, not the zero
+extension of the proof.
 
 The answer is the master point on a *restricted* model (all triangle columns,
 the generated quadrangle columns): it is a vertex of that model, the face of

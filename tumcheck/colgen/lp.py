@@ -76,7 +76,7 @@ def solve_colgen(
     ``pricing_rounds`` (dictionary-wide pricing passes; more than one when one
     found negative columns, e.g. for costs below 0), ``final_pricing``
     (:meth:`PricingRound.as_dict`: minimum reduced cost, Lagrangian bound),
-    ``duals`` (row duals, 0 outside the region), ``lower_bound`` (the best
+    ``duals`` (row duals; the extension outside the region), ``lower_bound`` (the best
     master optimum: a proven lower bound of (9) when no cost is negative, also
     when a time limit stops the loop; else ``None``) and ``history`` (one entry per
     master solve: ``master_objective``, a lower bound of (9) while every cost
@@ -88,6 +88,12 @@ def solve_colgen(
     proof.  The defaults (6, 2) suit boxes that the boundary fills; in a box
     much wider than the boundary, ``flat_depth=0, partners_per_leak=4`` keeps
     the region close to the duals' support (README, performance table).
+
+    ``extension`` sets the duals of the flags outside the region, in the
+    frontier costs and the final pricing: ``"area"`` (default) a third of
+    each triangle's cost on each of its flags, ``"zero"`` 0 (the same when
+    the energy has no area term).  Both prove the same optimum; with an area
+    term ``"area"`` makes leaks cost and keeps the region near the surface.
     """
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")

@@ -10,14 +10,19 @@ carries the rows of its flags.  The master holds
   they are kept in a pool, offered again whenever frontier costs rise and
   priced explicitly before the final round,
 * one **frontier column** per flag ``f = (T, e)`` of ``R``: ``-1`` in row ``f``,
-  cost ``m_f`` = the least weight of a quadrangle joining ``f`` to a triangle
-  outside ``R`` (the head of its candidate list, :mod:`tumcheck.colgen.region`).
+  cost ``m_f`` = the least ``w_q + y_hat_b`` over the quadrangles joining ``f``
+  to a flag ``b`` of a triangle outside ``R``, where ``y_hat`` is the fixed
+  *extension* of the duals outside the region (``extension``: one value per
+  triangle, on each of its flags; the head of the candidate list,
+  :mod:`tumcheck.colgen.region`).
 
 The frontier column stands for all those quadrangles at once, with the rows
-of the outside triangles dropped: the master is a **relaxation** of eq. (9)
-(a feasible ``x`` of (9) maps to a feasible master point of no larger cost:
-keep the columns of ``R``, put on the frontier column of ``f`` the sum of
-``x`` over the quadrangles from ``f`` to outside triangles).  A frontier
+of the outside triangles dropped: while the extension is feasible for the
+columns wholly outside ``R`` (:mod:`tumcheck.colgen`), the master is a
+**relaxation** of eq. (9) (a feasible ``x`` of (9) maps to a feasible master
+point of no larger cost: keep the columns of ``R``, put on the frontier
+column of ``f`` the sum of ``x`` over the quadrangles from ``f`` to outside
+triangles).  A frontier
 column with ``x > 0`` (a *leak*) says where the surface leaves ``R``; the
 region grows there and the master is solved again by HiGHS's dual simplex
 from the previous basis (new columns by ``addCols``, rows by ``addRows``; a

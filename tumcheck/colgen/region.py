@@ -3,7 +3,8 @@
 The master (:mod:`tumcheck.colgen.master`) holds the rows of a *region* of
 oriented triangles.  Each region flag ``f`` keeps a candidate list: its
 :data:`CANDIDATES` cheapest partners outside the region (the quadrangles
-joining ``f`` to a triangle outside, by weight).  The head of the list sets
+joining ``f`` to a triangle outside, by weight plus the extension of the
+partner, :mod:`tumcheck.colgen.master`).  The head of the list sets
 the cost of the flag's frontier column; when that column carries flow (a
 *leak*), the ``partners_per_leak`` cheapest candidates join the region
 (:meth:`CandidateLists.picks`), with the triangles reached from them by flat
