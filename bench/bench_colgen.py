@@ -18,7 +18,9 @@ its build + load + solve (end to end).  Optima must agree to 1e-9 relative.
 ratio).  ``--ilp`` compares the ILP pipeline (reduced-cost fixing, root
 {0, 1/2}-cuts, branch and cut) with HiGHS's branch and cut on the full model
 for the certified fractional instances in ``proofs/``.  ``--beyond-memory``
-solves one space whose full D does not fit in this machine's memory.
+solves two spaces whose full D does not fit in this machine's memory (1.6e9
+and 1.6e10 quadrangles); ``--extension zero`` sets the duals outside the
+region to 0 instead of a third of each triangle's cost.
 
 Usage::
 
@@ -28,7 +30,8 @@ Usage::
     python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
     python bench/bench_colgen.py --scaled          # plus box and square growing together (about 8 minutes)
     python bench/bench_colgen.py --box --flat-depth 0 --partners-per-leak 4   # the 4 x 4 square in boxes up to (8,8,2)
-    python bench/bench_colgen.py --beyond-memory   # the out-of-memory instance alone (colgen only)
+    python bench/bench_colgen.py --beyond-memory   # the two out-of-memory instances (colgen only)
+    python bench/bench_colgen.py --beyond-memory 1.6e9 --extension zero   # the first, duals 0 outside
     python bench/bench_colgen.py --growth-sweep    # colgen alone: six growth settings on five instances
 """
 
@@ -413,7 +416,11 @@ def main(argv=None) -> int:
         "--growth-sweep", action="store_true", help="only colgen, under six growth settings on five instances"
     )
     parser.add_argument(
-        "--beyond-memory", action="store_true", help="only the two spaces whose full D exceeds memory (1.6e9, 1.6e10)"
+        "--beyond-memory",
+        nargs="?",
+        const="both",
+        choices=["1.6e9", "1.6e10", "both"],
+        help="only the spaces whose full D exceeds memory: 1.6e9 or 1.6e10 quadrangles, or both (default)",
     )
     parser.add_argument(
         "--extension",
@@ -444,7 +451,10 @@ def main(argv=None) -> int:
         from tumcheck.lattice import TriangleSpace
 
         report["beyond_memory"] = []
-        for shape, m, boundary, conormal, energy in (BEYOND_MEMORY, BEYOND_MEMORY_10X):
+        chosen = {"1.6e9": [BEYOND_MEMORY], "1.6e10": [BEYOND_MEMORY_10X]}.get(
+            args.beyond_memory, [BEYOND_MEMORY, BEYOND_MEMORY_10X]
+        )
+        for shape, m, boundary, conormal, energy in chosen:
             sizes = full_d_bytes(TriangleSpace(shape, m))
             print(
                 f"\nspace {shape}, max_edge_sq {m}: {sizes['quadrangles']} quadrangles; the full D would take "
