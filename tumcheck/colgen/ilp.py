@@ -20,7 +20,7 @@ HiGHS's branch and cut proves its optimum, which is the optimum of (8).
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -122,6 +122,7 @@ def solve_ilp_colgen(
     tol: float = DEFAULT_TOLERANCE,
     flat_depth: int = 6,
     partners_per_leak: int = 2,
+    extension: Literal["area", "zero"] = "area",
 ) -> ColumnGenerationResult:
     """The ILP (8): LP by :func:`solve_colgen`, reduced-cost fixing, root {0, 1/2}-cuts, HiGHS branch and cut.
 
@@ -150,7 +151,10 @@ def solve_ilp_colgen(
     and number of cuts per round), ``root_bound``, ``gap_closed`` (the share
     of ``ILP - LP`` closed by the cuts), ``bounds`` (proven lower and upper
     bounds of (8), also when a time limit stops a step) and the times of each step.
-    ``flat_depth`` / ``partners_per_leak`` go to :func:`solve_colgen`.
+    ``flat_depth`` / ``partners_per_leak`` / ``extension`` go to :func:`solve_colgen`.  Its
+    duals are those of step 3: with ``extension="area"`` an outside triangle prices at 0 and
+    stays, but a quadrangle leaving the region prices a third of its outside triangle's cost
+    higher.
     """
     import highspy  # noqa: F401  (fail early if missing)
 
@@ -172,6 +176,7 @@ def solve_ilp_colgen(
         tol=tol,
         flat_depth=flat_depth,
         partners_per_leak=partners_per_leak,
+        extension=extension,
         fans=fans,
     )
     timings = {"lp": lp.timings["total"]}

@@ -100,6 +100,8 @@ def solve_colgen(
     if final_pricing not in ("exact", "full", "bound"):
         raise InputError(f"unknown final_pricing {final_pricing!r}: expected 'exact', 'full' or 'bound'")
     check_growth(flat_depth, partners_per_leak)
+    if extension not in ("area", "zero"):
+        raise InputError(f"unknown extension {extension!r}: expected 'area' or 'zero'")
     from tumcheck.boundary import rhs_d
 
     start = time.perf_counter()
@@ -108,9 +110,8 @@ def solve_colgen(
     costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     rhs = rhs_d(boundary)
     fixed = boundary.fixed_triangles
-    if extension not in ("area", "zero"):
-        raise InputError(f"unknown extension {extension!r}: expected 'area' or 'zero'")
-    outside = costs.triangle / 3.0 if extension == "area" else None
+    # A negative triangle cost gets no share: the extension stays feasible for the outside columns.
+    outside = np.maximum(costs.triangle, 0.0) / 3.0 if extension == "area" else None
     master = RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak, outside)
     master.add_triangles(fixed)
     timings["setup"] = time.perf_counter() - start
