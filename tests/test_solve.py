@@ -350,3 +350,15 @@ def test_no_highs_banner_on_stdout():
     )
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     assert done.stdout == "optimal\n"
+
+
+def test_progress_shows_what_highs_runs(capsys):
+    # A solve has no known total: with progress, a spinner on stderr names the solver and the model's size.
+    space = TriangleSpace((2, 2, 1), 2)
+    model = build_model(space, rectangle(space, 2, 2, conormal="up"))
+    assert solve_lp(model, progress=True).status == "optimal"
+    assert f"HiGHS dual simplex, {model.n_cols:,} columns: running" in capsys.readouterr().err
+    assert solve_ilp(model, progress=True).status == "optimal"
+    assert f"HiGHS branch and cut, {model.n_cols:,} columns: running" in capsys.readouterr().err
+    solve_lp(model)
+    assert "running" not in capsys.readouterr().err

@@ -755,19 +755,29 @@ def new_highs(output: bool = False, time_limit: float | None = None):
     return highs
 
 
-def run_interruptibly(highs) -> None:
+def run_interruptibly(highs, label: str | None = None) -> None:
     """``highs.run()``, stopped by Ctrl-C: HiGHS is cancelled at its next check and ``KeyboardInterrupt`` raised.
 
     A plain ``run()`` holds the main thread inside C until HiGHS returns, so a
     SIGINT would wait for the whole solve.  Here HiGHS runs in a thread of
     highspy's with its user-interrupt callback on, while the main thread waits
-    in short steps and so receives the interrupt at once.
+    in short steps and so receives the interrupt at once.  With a ``label``
+    a spinner on stderr says what runs and for how long (a solve has no
+    known total).
     """
+    spinner = None
+    if label is not None:
+        from tqdm import tqdm
+
+        spinner = tqdm(total=None, desc=label, bar_format="{desc}: running, {elapsed} elapsed", leave=False)
     highs.HandleUserInterrupt = True
     highs.startSolve()
     try:
+        steps = 0
         while not highs.wait(0.1)[0]:
-            pass
+            steps += 1
+            if spinner is not None and steps % 10 == 0:
+                spinner.refresh()
     except KeyboardInterrupt:
         highs.cancelSolve()
         while True:
@@ -779,6 +789,8 @@ def run_interruptibly(highs) -> None:
         raise
     finally:
         highs.HandleUserInterrupt = False
+        if spinner is not None:
+            spinner.close()
 
 
 def _silently(make):
@@ -939,8 +951,8 @@ def solve_lp(
     spends solving.  ``keep_basis`` stores the basis status codes (needed by
     :func:`exact_duals`).  ``verbose`` shows HiGHS's own log (off by default,
     so that the caller's output stays its own).  ``start_basis`` (column and
-    row status codes) warm-starts the simplex.  The answer is checked by
-    :func:`check_integrality`.
+    row status codes) warm-starts the simplex.  ``progress`` shows a spinner
+    while HiGHS runs.  The answer is checked by :func:`check_integrality`.
     """
     if method not in ("simplex", "ipm"):
         raise InputError(f"unknown LP method {method!r}: expected 'simplex' or 'ipm'")
@@ -961,7 +973,7 @@ def solve_lp(
     if start_basis is not None:
         set_basis(highs, start_basis)
     start = time.perf_counter()
-    run_interruptibly(highs)
+    run_interruptibly(highs, f"{name}, {model.n_cols:,} columns" if progress else None)
     timings["solve"] = time.perf_counter() - start
     status, message = _status(highs)
     if status == "time_limit":
@@ -1007,7 +1019,7 @@ def solve_ilp(
     highs.setOptionValue("mip_rel_gap", float(mip_gap))
     highs.setOptionValue("mip_abs_gap", 0.0 if mip_gap == 0 else 1e-6)
     start = time.perf_counter()
-    run_interruptibly(highs)
+    run_interruptibly(highs, f"HiGHS branch and cut, {model.n_cols:,} columns" if progress else None)
     timings["solve"] = time.perf_counter() - start
     status, message = _status(highs)
     result = _result(model, highs, status, message, "HiGHS branch and cut", timings, tol, False, integer=True)
