@@ -90,7 +90,7 @@ but quickly with the box.  On the 4 x 4 square with conormal ``up`` it is
 3,959 triangles in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million
 quadrangles) and 20,068 in ``(6, 6, 2)``, where HiGHS on the full model is
 only 2.2 times slower; ``flat_depth=0, partners_per_leak=4`` keeps it at
-5,485 there (the README's performance table has both ladders).  With an
+5,571 there (the README's performance table has both ladders).  With an
 area term the extension prices those leaks: on the beyond-memory space
 ``(4, 4, 16)`` at ``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,
 ``willmore+area``) the region is 2,548 triangles after 2 rounds, against
