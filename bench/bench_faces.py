@@ -33,6 +33,7 @@ import os
 import time
 
 import numpy as np
+from bench_solve import add_instance_arguments
 
 
 def _clock():
@@ -50,10 +51,7 @@ def main(argv=None) -> int:
     from tumcheck.solve import load_model, new_highs, solve_lp
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--shape", type=int, nargs=3, default=[3, 3, 2])
-    parser.add_argument("--max-edge-sq", type=int, default=5)
-    parser.add_argument("--boundary", default="circle:1.5+1.5+1.5")
-    parser.add_argument("--conormal", default="up")
+    add_instance_arguments(parser, (3, 3, 2), 5, "circle:1.5+1.5+1.5")
     parser.add_argument("--directions", type=int, default=200)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)

@@ -219,12 +219,17 @@ def ladder(conormal: str, time_limit: float, memory_gb: float) -> None:
         )
 
 
+def add_instance_arguments(parser, shape=(4, 4, 2), max_edge_sq=9, boundary="rect:4x4", conormal="up") -> None:
+    """``--shape``, ``--max-edge-sq``, ``--boundary`` and ``--conormal``, shared by the bench scripts."""
+    parser.add_argument("--shape", type=int, nargs=3, default=list(shape))
+    parser.add_argument("--max-edge-sq", type=int, default=max_edge_sq)
+    parser.add_argument("--boundary", default=boundary)
+    parser.add_argument("--conormal", default=conormal)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--shape", type=int, nargs=3, default=[4, 4, 2])
-    parser.add_argument("--max-edge-sq", type=int, default=9)
-    parser.add_argument("--boundary", default="rect:4x4")
-    parser.add_argument("--conormal", default="up")
+    add_instance_arguments(parser)
     parser.add_argument("--ipm", action="store_true", help="also time HiGHS interior point + crossover")
     parser.add_argument("--ladder", action="store_true", help="then find the largest instance solvable in the limits")
     parser.add_argument("--ladder-time", type=float, default=600.0)

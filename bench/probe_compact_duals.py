@@ -29,6 +29,7 @@ import argparse
 import time
 
 import numpy as np
+from bench_solve import add_instance_arguments
 
 
 def compact_duals(shape, max_edge_sq: int, spec: str, conormal: str, energy: str) -> dict:
@@ -111,10 +112,7 @@ def compact_duals(shape, max_edge_sq: int, spec: str, conormal: str, energy: str
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--shape", type=int, nargs=3, default=[4, 4, 2])
-    parser.add_argument("--max-edge-sq", type=int, default=9)
-    parser.add_argument("--boundary", default="rect:4x4")
-    parser.add_argument("--conormal", default="up")
+    add_instance_arguments(parser)
     parser.add_argument("--energy", default="willmore")
     args = parser.parse_args(argv)
     r = compact_duals(args.shape, args.max_edge_sq, args.boundary, args.conormal, args.energy)

@@ -35,6 +35,7 @@ import argparse
 import time
 
 import numpy as np
+from bench_solve import add_instance_arguments
 
 
 def restricted_duals(space, boundary, layers: int):
@@ -178,10 +179,7 @@ def main(argv=None) -> int:
     from tumcheck.lattice import TriangleSpace
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--shape", type=int, nargs=3, default=[4, 4, 2])
-    parser.add_argument("--max-edge-sq", type=int, default=9)
-    parser.add_argument("--boundary", default="rect:4x4")
-    parser.add_argument("--conormal", default="up")
+    add_instance_arguments(parser)
     parser.add_argument("--layers", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--steps", type=int, default=40, help="sweeps of the greedy propagation")
     args = parser.parse_args(argv)
