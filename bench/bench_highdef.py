@@ -24,6 +24,7 @@ Usage::
 
     python bench/bench_highdef.py --json highdef.json                # everything (hours at the largest sizes)
     python bench/bench_highdef.py --only circle:2 circle:3 --max-edge-sq 5 9
+    python bench/bench_highdef.py --only rect:8x8 --max-edge-sq 5 --no-colgen   # HiGHS's MIP alone
 """
 
 from __future__ import annotations
@@ -126,6 +127,7 @@ def main(argv=None) -> int:
     parser.add_argument("--time-limit", type=float, default=600.0, help="seconds per solver and instance")
     parser.add_argument("--full-max", type=float, default=1e7, help="largest full model (quadrangles) for HiGHS")
     parser.add_argument("--no-highs", action="store_true", help="column generation only")
+    parser.add_argument("--no-colgen", action="store_true", help="HiGHS's MIP on the full model only")
     parser.add_argument("--flat-depth", type=int, default=6, help="colgen's flat continuation depth (default 6)")
     parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
     parser.add_argument("--json", help="write the numbers here (rewritten after every instance)")
@@ -137,23 +139,25 @@ def main(argv=None) -> int:
         print(f"\n{spec} in {shape}, max_edge_sq {m}, conormal up ({machine_load()})", flush=True)
         wait = args.time_limit + 300
         growth = (args.flat_depth, args.partners_per_leak)
-        mine = in_fresh_process(with_cpu, run_ilp_colgen, spec, shape, m, args.time_limit, growth, timeout=wait)
-        row = {"boundary": spec, "shape": list(shape), "max_edge_sq": m, "colgen": mine}
-        if "solver" in mine:
-            gap = None if mine["lp"] is None or mine["ilp"] is None else mine["ilp"] - mine["lp"]
-            closed = "-" if mine["gap_closed"] is None else f"{100 * mine['gap_closed']:.0f} %"
-            proven_value = spec.startswith("circle") and mine["ilp"] is not None
-            smooth = f", ILP / 2 pi = {mine['ilp'] / SMOOTH_HEMISPHERE:.4f}" if proven_value else ""
-            print(
-                f"  colgen: {mine['status']} (proven {mine['proven']}) in {mine['total']:.1f} s "
-                f"(CPU {mine['cpu']:.1f} s), "
-                f"peak {mine['peak_gb']:.2f} GB; {mine['columns']} columns, LP generated {mine['lp_generated']}, "
-                f"kept after fixing {mine['kept']}; LP {mine['lp']}, ILP {mine['ilp']}, gap {gap}, cuts {mine['cuts']} "
-                f"closed {closed}{smooth}; bounds {mine['bounds']}; {mine['message'][:160]}",
-                flush=True,
-            )
-        else:
-            print(f"  colgen: {mine['status']}", flush=True)
+        row = {"boundary": spec, "shape": list(shape), "max_edge_sq": m}
+        if not args.no_colgen:
+            mine = in_fresh_process(with_cpu, run_ilp_colgen, spec, shape, m, args.time_limit, growth, timeout=wait)
+            row["colgen"] = mine
+            if "solver" in mine:
+                gap = None if mine["lp"] is None or mine["ilp"] is None else mine["ilp"] - mine["lp"]
+                closed = "-" if mine["gap_closed"] is None else f"{100 * mine['gap_closed']:.0f} %"
+                proven_value = spec.startswith("circle") and mine["ilp"] is not None
+                smooth = f", ILP / 2 pi = {mine['ilp'] / SMOOTH_HEMISPHERE:.4f}" if proven_value else ""
+                print(
+                    f"  colgen: {mine['status']} (proven {mine['proven']}) in {mine['total']:.1f} s "
+                    f"(CPU {mine['cpu']:.1f} s), "
+                    f"peak {mine['peak_gb']:.2f} GB; {mine['columns']} columns, LP generated {mine['lp_generated']}, "
+                    f"kept after fixing {mine['kept']}; LP {mine['lp']}, ILP {mine['ilp']}, gap {gap}, "
+                    f"cuts {mine['cuts']} closed {closed}{smooth}; bounds {mine['bounds']}; {mine['message'][:160]}",
+                    flush=True,
+                )
+            else:
+                print(f"  colgen: {mine['status']}", flush=True)
         if not args.no_highs and _size(shape, m) <= args.full_max:
             peer = in_fresh_process(with_cpu, run_ilp_highs, spec, shape, m, args.time_limit, timeout=wait)
             row["highs"] = peer
