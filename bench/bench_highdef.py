@@ -11,8 +11,8 @@ and 13.  For each, in a fresh process:
   reduced-cost fixing, root {0, 1/2}-cuts, HiGHS branch and cut), with a time
   limit: the dictionary's columns, the LP's generated columns, LP and ILP
   values, the gap and the share the cuts closed, time and peak memory;
-* HiGHS's branch and cut on the full model (:func:`tumcheck.solve.solve`,
-  ``ilp=True``) where the full model has at most ``--full-max`` quadrangles.
+* HiGHS's branch and cut on the full model (:func:`tumcheck.solve.solve_ilp`)
+  where the full model has at most ``--full-max`` quadrangles.
 
 The smooth reference for the hemisphere: eq. (5) approximates ``int ((k1 +
 k2) / 2)^2 dA`` (``tumcheck.energy``, sphere table: icospheres settle near
@@ -100,13 +100,16 @@ def run_ilp_colgen(spec, shape, m, time_limit, growth=(6, 2)) -> dict:
 
 
 def run_ilp_highs(spec, shape, m, time_limit) -> dict:
+    """HiGHS's branch and cut on the full model, from the build on (``tumcheck.solve.solve`` with ``ilp``
+    would stop at an integral LP optimum instead)."""
     from tumcheck.boundary import parse_boundary
     from tumcheck.lattice import TriangleSpace
-    from tumcheck.solve import solve
+    from tumcheck.solve import build_model, solve_ilp
 
     start = time.perf_counter()
     space = TriangleSpace(tuple(shape), m)
-    result = solve(space, parse_boundary(space, spec, "up"), ilp=True, time_limit=time_limit)
+    model = build_model(space, parse_boundary(space, spec, "up"))
+    result = solve_ilp(model, time_limit=None if time_limit is None else time_limit - (time.perf_counter() - start))
     return {
         "solver": "HiGHS MIP (full model)",
         "status": result.status,

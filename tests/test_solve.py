@@ -297,9 +297,22 @@ def test_solve_reports_a_gap_only_when_fractional_and_ilp_on_request():
     lp = solve(space, boundary)
     assert lp.status == "optimal" and lp.gap is None and lp.method == "HiGHS dual simplex"
     ilp = solve(space, boundary, ilp=True)
-    assert ilp.method == "HiGHS branch and cut" and ilp.gap is not None
+    assert ilp.gap is not None and ilp.gap.proven and ilp.gap.absolute == 0.0
     assert abs(ilp.objective - lp.objective) < 1e-7
     assert "build" in ilp.timings and "solve" in ilp.timings
+
+
+def test_an_integral_lp_optimum_solves_the_ilp_without_branch_and_cut():
+    space = TriangleSpace((2, 2, 1), 3)
+    boundary = rectangle(space, 2, 2, conormal="up")
+    ilp = solve(space, boundary, ilp=True)
+    assert ilp.status == "optimal" and ilp.integrality.integral
+    assert ilp.method == "HiGHS dual simplex; LP optimum integral" and ilp.mip["nodes"] == 0
+    assert ilp.message == "optimal ILP: the LP optimum is integral (exact check), so it solves the ILP"
+    # HiGHS's own branch and cut on the same model agrees.
+    branch_and_cut = solve_ilp(ilp.model, mip_gap=0.0)
+    assert branch_and_cut.method == "HiGHS branch and cut"
+    assert ilp.objective == pytest.approx(branch_and_cut.objective, rel=1e-9)
 
 
 def test_bad_model_input_is_named():

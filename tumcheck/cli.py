@@ -616,7 +616,9 @@ def _add_solve(sub) -> None:
         "areas, or their sum",
     )
     p.add_argument("--formulation", choices=["D", "B"], default="D", help="D: eqs. (8)-(10); B: Section 2.2 (area)")
-    p.add_argument("--ilp", action="store_true", help="also solve the ILP (8) with HiGHS branch and cut")
+    p.add_argument(
+        "--ilp", action="store_true", help="also solve the ILP (8): an integral LP optimum solves it, else HiGHS MIP"
+    )
     p.add_argument(
         "--method", choices=["highs", "colgen"], default="highs", help="the full model in HiGHS, or column generation"
     )

@@ -1148,7 +1148,9 @@ def solve(
     each solve.  When the LP optimum is fractional and ``gap`` is set, the ILP
     is solved too and the comparison is attached as ``result.gap``.  With
     ``ilp`` the returned result is the ILP's (with ``gap`` comparing it to the
-    LP).  Column generation is :func:`tumcheck.methods.solve_by_method` with
+    LP); when the LP optimum is integral (exact check) it is the ILP's optimum,
+    and HiGHS's branch and cut does not run (``mip["nodes"]`` is 0).  Column
+    generation is :func:`tumcheck.methods.solve_by_method` with
     ``method="colgen"``.  ``keep_basis`` keeps the LP's optimal basis on the
     LP result (for :func:`tumcheck.faces.explore_face`).
     """
@@ -1173,6 +1175,8 @@ def solve(
     fractional = lp.status == "optimal" and lp.integrality is not None and not lp.integrality.integral
     if not (ilp or (gap and fractional)):
         return lp
+    if ilp and lp.status == "optimal" and lp.integrality is not None and lp.integrality.integral:
+        return _ilp_from_integral_lp(lp)
     if remaining() is not None and remaining() <= 0:
         lp.message += "; no time left for the ILP"
         return lp
@@ -1181,6 +1185,21 @@ def solve(
     target = ilp_result if ilp else lp
     target.gap = report
     return target
+
+
+def _ilp_from_integral_lp(lp: SolveResult) -> SolveResult:
+    """The ILP's result when the LP optimum is integral: that point is feasible for the ILP and no ILP point
+    is cheaper than the LP optimum, so it solves the ILP (the exact integrality check is the proof).
+    Branch and cut would only solve the same LP again."""
+    integer = replace(
+        lp,
+        method=f"{lp.method}; LP optimum integral",
+        message="optimal ILP: the LP optimum is integral (exact check), so it solves the ILP",
+        mip={"gap": 0.0, "dual_bound": lp.objective, "nodes": 0},
+    )
+    seconds = sum(v for k, v in lp.timings.items() if k in ("pass", "solve"))
+    integer.gap = GapReport(lp.objective, lp.objective, lp.status, "optimal", seconds, 0.0, 0, 0, True)
+    return integer
 
 
 def _not_started(model: Model, message: str) -> SolveResult:
