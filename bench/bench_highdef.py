@@ -135,6 +135,8 @@ def main(argv=None) -> int:
     parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
     parser.add_argument("--json", help="write the numbers here (rewritten after every instance)")
     args = parser.parse_args(argv)
+    if args.no_colgen and args.no_highs:
+        parser.error("--no-colgen with --no-highs leaves nothing to run")
     rows = []
     for spec, shape, m in instances(args.only, args.max_edge_sq):
         if f"{spec}/{m}" in args.skip:
