@@ -484,8 +484,9 @@ def _add_verify(sub) -> None:
         "the submatrix re-extracted, its determinant recomputed exactly (sympy) and every recorded fact compared. "
         "Fractional LP optimum: D, r' and the fixed columns are rebuilt from the instance, the rational vertex is "
         "checked for feasibility, the vertex property by exact rank, and optimality by the exact dual and its "
-        "Lagrangian bound. Exit status 0 if confirmed, 1 if rejected (the first failed check is printed), 2 if "
-        "the file cannot be read.",
+        "Lagrangian bound. Optimal solution (tumcheck solve --out): the model is rebuilt, the point checked in "
+        "integers and the dual's Lagrangian bound computed exactly. Exit status 0 if confirmed, 1 if rejected (the "
+        "first failed check is printed), 2 if the file cannot be read or its instance is too large to rebuild here.",
     )
     p.add_argument("certificate", metavar="CERT.json")
     p.set_defaults(run=_run_verify)
@@ -643,7 +644,12 @@ def _add_solve(sub) -> None:
     p.add_argument("--time-limit", type=float, metavar="S", help="seconds for the whole run (build + solves)")
     _add_memory_option(p)
     p.add_argument("--no-gap", action="store_true", help="do not solve the ILP when the LP optimum is fractional")
-    p.add_argument("--out", metavar="DIR", help="write surface.obj, surface.ply, surface.png and result.json here")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write surface.obj, surface.ply, surface.png, result.json and certificate.json (tumcheck verify "
+        "re-checks it) here",
+    )
     p.add_argument(
         "--explore-face",
         type=int,
@@ -720,6 +726,7 @@ def _run_solve(args) -> int:
         **growth,
     )
     print(result.summary())
+    certificate = _certify_solution(args, space, result)
     if args.explore_face is not None and result.status == "optimal":
         _explore_face(args, space, result, progress)
     if args.out and result.x is not None:
@@ -755,8 +762,42 @@ def _run_solve(args) -> int:
         }
         written.append(out / "result.json")
         write_text(out / "result.json", json.dumps(data, indent=1))
+        if certificate is not None:
+            from tumcheck.optimality import write_optimality_certificate
+
+            written.append(write_optimality_certificate(certificate, out / "certificate.json", result.model))
         print("wrote " + ", ".join(str(p) for p in written))
     return 0 if result.status == "optimal" else 1
+
+
+def _solve_spec(args, space) -> dict:
+    """The parameters that rebuild ``tumcheck solve``'s model (certificates carry them)."""
+    boundary = args.boundary
+    if boundary.endswith(".json"):
+        boundary = str(Path(boundary).resolve())
+    return {
+        "shape": list(space.shape),
+        "max_edge_sq": space.max_edge_sq,
+        "boundary": boundary,
+        "conormal": args.conormal,
+        "energy": args.energy,
+        "drop_flat_folds": bool(args.drop_flat_folds),
+        "formulation": args.formulation,
+    }
+
+
+def _certify_solution(args, space, result):
+    """The optimality certificate of an optimal answer (its claim printed), or ``None`` without one."""
+    from tumcheck.optimality import describe, optimality_certificate
+
+    if result.status != "optimal" or result.dual is None or result.integrality is None:
+        return None
+    spec = _solve_spec(args, space)
+    if args.method == "colgen":
+        spec.update(method="colgen", quadrangle_ids=np.asarray(result.details["quadrangle_ids"]).tolist())
+    certificate = optimality_certificate(result, spec)
+    print("certified: " + describe(certificate) + ("" if args.out else " (--out writes the certificate)"))
+    return certificate
 
 
 def _explore_face(args, space, result, progress: bool) -> None:
@@ -766,14 +807,7 @@ def _explore_face(args, space, result, progress: bool) -> None:
     from tumcheck.faces import explore_face
     from tumcheck.ties import face_certificates, strict_gap_certificate, write_certificate
 
-    spec = {
-        "shape": list(space.shape),
-        "max_edge_sq": space.max_edge_sq,
-        "boundary": args.boundary,
-        "conormal": args.conormal,
-        "energy": args.energy,
-        "drop_flat_folds": bool(args.drop_flat_folds),
-    }
+    spec = _solve_spec(args, space)
     lp = result
     if args.method == "colgen":
         from tumcheck.colgen.face import explore_colgen_face

@@ -673,7 +673,10 @@ class SolveResult:
     triangle ids with ``x > tol``, ``quadrangles`` the indices into the model's
     quadrangles with ``x > tol``; ``integrality`` is the exact check;
     ``timings`` in seconds; ``mip`` holds gap, dual bound and node count of an
-    ILP solve; ``basis`` (on request) the HiGHS basis status codes.
+    ILP solve; ``basis`` (on request) the HiGHS basis status codes; ``dual``
+    the LP relaxation's row duals ``y`` (reduced costs ``c - A^T y``; on an ILP
+    result, those of its LP relaxation), which bound every point of the
+    relaxation from below (:mod:`tumcheck.optimality`).
     """
 
     status: Status
@@ -691,6 +694,7 @@ class SolveResult:
     basis: tuple[np.ndarray, np.ndarray] | None = None
     infeasibility: str | None = None
     gap: GapReport | None = None
+    dual: np.ndarray | None = None
 
     @property
     def success(self) -> bool:
@@ -907,6 +911,8 @@ def _result(model, highs, status, message, method, timings, tol, keep_basis, int
     result = SolveResult(
         status, message, objective, x, triangles, quadrangles, report, timings, method, model, iterations, mip, basis
     )
+    if status == "optimal" and not integer and int(info.dual_solution_status) == 2:
+        result.dual = np.asarray(highs.getSolution().row_dual, dtype=np.float64)
     if status == "infeasible":
         result.infeasibility = _explain_infeasible(model, highs, integer)
         result.message = result.infeasibility
@@ -1182,6 +1188,7 @@ def solve(
         return lp
     report, ilp_result = integrality_gap(model, lp, time_limit=remaining(), progress=progress, verbose=verbose)
     ilp_result.timings = {"build": model.timings["build"], **ilp_result.timings}
+    ilp_result.dual = lp.dual  # the relaxation's bound holds for every integral point too
     target = ilp_result if ilp else lp
     target.gap = report
     return target

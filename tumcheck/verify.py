@@ -4,7 +4,9 @@ Each kind of certificate has its own checker in the module that owns the
 claim (:func:`tumcheck.certificate.verify_certificate` for "NOT TU",
 :func:`tumcheck.fig5.verify_fractional_certificate` for a fractional LP
 optimum, :func:`tumcheck.ties.verify_tie_certificate` for a tie,
-:func:`tumcheck.ties.verify_strict_gap_certificate` for a strict gap);
+:func:`tumcheck.ties.verify_strict_gap_certificate` for a strict gap,
+:func:`tumcheck.optimality.verify_optimality_certificate` for an optimal
+solution of ``tumcheck solve``);
 :func:`verify` reads the file once, recognizes the kind from its
 ``schema`` / ``kind`` field and hands it to that checker.  The answer is a
 :class:`Verification`: the claim that was confirmed (or rejected), the checks
@@ -24,6 +26,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from tumcheck.errors import InputError
 
 __all__ = ["Verification", "verify", "KINDS", "certificate_kind"]
 
@@ -159,6 +163,22 @@ def _verify_strict_gap(cert: dict, path: Path | None) -> Verification:
     )
 
 
+def _verify_optimality(cert: dict, path: Path | None) -> Verification:
+    from tumcheck.optimality import describe, verify_optimality_certificate
+
+    kind = "optimality certificate"
+    try:
+        check = verify_optimality_certificate(cert)
+    except InputError:
+        raise  # the instance cannot be rebuilt here (e.g. refused by its memory estimate): not a verdict
+    except (KeyError, TypeError, ValueError) as exc:
+        return Verification(ok=False, kind=kind, reasons=[f"malformed certificate: {exc!r}"])
+    claim = describe(cert) if check.ok else ""
+    return Verification(
+        ok=check.ok, kind=kind, claim=claim, checked=check.checked if check.ok else [], reasons=list(check.reasons)
+    )
+
+
 #: ``(field, value) -> checker``; a checker takes the parsed certificate and
 #: the file it came from (``None`` for a dict) and returns a Verification.
 KINDS: dict[tuple[str, str], Callable[[dict, Path | None], Verification]] = {
@@ -167,6 +187,7 @@ KINDS: dict[tuple[str, str], Callable[[dict, Path | None], Verification]] = {
     ("kind", "tumcheck TU certificate"): _verify_tu,
     ("kind", "tumcheck tied fractional LP optimum"): _verify_tie,
     ("kind", "tumcheck strict integrality gap"): _verify_strict_gap,
+    ("kind", "tumcheck optimality certificate"): _verify_optimality,
 }
 
 
@@ -183,7 +204,8 @@ def certificate_kind(cert: Any) -> tuple[str, str] | None:
 def verify(path_or_dict: str | Path | dict) -> Verification:
     """Re-check one certificate of any kind tumcheck writes (see the module docstring).
 
-    Raises :class:`tumcheck.errors.InputError` only when a file cannot be read as JSON.
+    Raises :class:`tumcheck.errors.InputError` only when a file cannot be read as JSON, or when the instance of
+    an optimality certificate cannot be rebuilt on this machine (its memory estimate, named in the message).
     """
     from tumcheck.certificate import read_certificate
 

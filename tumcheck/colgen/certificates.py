@@ -81,7 +81,8 @@ class OutsidePricing:
     ``negative`` / ``zero``: how many have exact reduced cost ``< 0`` / ``= 0``
     (``negative_ids``: the canonical ids of the negative ones);
     ``least``: the least exact reduced cost among them (``None`` if there is
-    none), at canonical quadrangle id ``argmin``; ``exact_edges``: edges whose
+    none), at canonical quadrangle id ``argmin``; ``negative_sum``: the exact
+    sum of the negative ones (what they lower the Lagrangian bound by); ``exact_edges``: edges whose
     quadrangles were priced in rationals (those touching a flag with
     ``y != 0``); on every other edge ``d_q = c_q`` exactly.
     """
@@ -94,6 +95,7 @@ class OutsidePricing:
     exact_edges: int
     seconds: float
     negative_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    negative_sum: Fraction = Fraction(0)
 
     @property
     def proves_optimal(self) -> bool:
@@ -195,6 +197,7 @@ def exact_outside_pricing(
     least: Fraction | None = None
     argmin = -1
     negative_ids: list[np.ndarray] = []
+    negative_sum = Fraction(0)
 
     def outside(fan) -> tuple[np.ndarray, np.ndarray]:
         c = costs.fan_costs(fan)
@@ -217,6 +220,7 @@ def exact_outside_pricing(
                 least, argmin = Fraction(float(values[i])), int(fan.ids[keep][i])
             negative += int((values < 0).sum())
             negative_ids.append(fan.ids[keep][values < 0])
+            negative_sum += sum((Fraction(float(v)) for v in values[values < 0]), Fraction(0))
     for fan in fans.fan_blocks(np.flatnonzero(nonempty & touched), block_pairs):
         c, keep = outside(fan)
         if not keep.any():
@@ -228,6 +232,7 @@ def exact_outside_pricing(
         priced += scaled.size
         negative += int((scaled < 0).sum())
         negative_ids.append(fan.ids[keep][scaled < 0])
+        negative_sum += Fraction(int(np.sum(scaled[scaled < 0], initial=0)), common << -low)
         zero += int((scaled == 0).sum())
         i = int(np.argmin(scaled))
         value = Fraction(int(scaled[i]), common << -low)
@@ -236,5 +241,13 @@ def exact_outside_pricing(
     exact_edges = int((nonempty & touched).sum())
     found = np.concatenate(negative_ids) if negative_ids else np.zeros(0, dtype=np.int64)
     return OutsidePricing(
-        priced, negative, zero, least, argmin, exact_edges, time.perf_counter() - start, np.sort(found.astype(np.int64))
+        priced,
+        negative,
+        zero,
+        least,
+        argmin,
+        exact_edges,
+        time.perf_counter() - start,
+        np.sort(found.astype(np.int64)),
+        negative_sum,
     )

@@ -264,6 +264,7 @@ def solve_colgen(
         x[ref[tri_cols]] = x_master[tri_cols]
         x[space.n_oriented :] = x_master[quad_cols]
         details["duals"] = duals
+        result.dual = np.asarray(duals, dtype=np.float64)
         t0 = time.perf_counter()
         result.x = x
         result.objective = float(model.cost @ x)

@@ -1,0 +1,160 @@
+"""Optimality certificates (tumcheck.optimality): written by `tumcheck solve`, re-checked by `tumcheck verify`."""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from tumcheck.boundary import parse_boundary
+from tumcheck.cli import main
+from tumcheck.lattice import TriangleSpace
+from tumcheck.optimality import (
+    check_optimality_certificate,
+    lagrangian_lower_bound,
+    optimality_certificate,
+    verify_optimality_certificate,
+)
+from tumcheck.solve import build_model, integrality_gap, solve_lp
+from tumcheck.verify import verify
+
+SQUARE = {"shape": [2, 2, 1], "max_edge_sq": 5, "boundary": "rect:2x2", "conormal": "up"}
+# A seeded perturbation of the Willmore costs whose LP optimum is half-integral, with LP < ILP.
+HUNT = {
+    "shape": [2, 2, 1],
+    "max_edge_sq": 3,
+    "boundary": "rect:1x1+1+1",
+    "conormal": "up",
+    "perturbation": {"kind": "relative", "scale": 1.0},
+    "seed": 0,
+}
+
+
+def _model(spec):
+    space = TriangleSpace(tuple(spec["shape"]), spec["max_edge_sq"])
+    boundary = parse_boundary(space, spec["boundary"], spec["conormal"])
+    return build_model(space, boundary, spec.get("energy", "willmore"), area_weight=spec.get("area_weight"))
+
+
+@pytest.fixture(scope="module")
+def square():
+    lp = solve_lp(_model(SQUARE))
+    return lp, optimality_certificate(lp, SQUARE)
+
+
+def test_an_integral_optimum_is_certified_and_verified_from_its_spec(square):
+    lp, cert = square
+    assert cert["optimal"] and cert["point"]["integral"] and cert["problem"] == "LP relaxation (9)"
+    check = verify_optimality_certificate(json.loads(json.dumps(cert)))
+    assert check.ok and check.integral and check.optimal
+    assert 0 <= check.gap <= 1e-9 * check.objective
+    assert check.objective == sum(Fraction(float(lp.model.cost[j])) for j in np.flatnonzero(lp.x > 0.5))
+    assert verify(cert).ok and verify(cert).kind == "optimality certificate"
+
+
+def test_the_bound_is_a_lower_bound_for_any_dual(square):
+    """Weak duality, exactly: a shaken dual still bounds the optimum from below, and its bound is recomputed."""
+    lp, _ = square
+    model = lp.model
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        k = rng.integers(-(2**20), 2**20, size=model.n_rows)
+        bound, negative = lagrangian_lower_bound(model, k, 20)
+        assert bound <= Fraction(float(lp.objective)) + Fraction(1, 10**6) and negative > 0
+
+
+@pytest.mark.parametrize(
+    ("field", "change", "reason"),
+    [
+        ("objective", lambda c: c.update(objective="18"), "recorded objective"),
+        ("point", lambda c: c["point"]["support"].pop(next(iter(c["point"]["support"]))), "not in P"),
+        ("point", lambda c: c["point"]["support"].update({"0": "1/2"}), "not in P"),
+        ("dual", lambda c: c["dual"]["numerators"].update({"0": 2**45}), "recorded lower_bound"),
+        ("instance", lambda c: c["instance"]["spec"].update(max_edge_sq=4), "n_cols"),
+        ("instance", lambda c: c["instance"]["spec"].update(boundary="rect:1x1+0+0"), "r differs"),
+        ("instance", lambda c: c["instance"]["spec"].update(boundary="rect:2x2+0+0@1"), "cannot be built"),
+    ],
+)
+def test_tampering_is_caught(square, field, change, reason):
+    _, cert = square
+    tampered = json.loads(json.dumps(cert))
+    change(tampered)
+    check = verify_optimality_certificate(tampered)
+    assert not check.ok and any(reason in r for r in check.reasons), check.reasons
+
+
+def test_a_claimed_optimum_that_the_bound_does_not_reach_is_rejected(square):
+    _, cert = square
+    tampered = json.loads(json.dumps(cert))
+    tampered["dual"]["numerators"] = {}  # y = 0: L is the fixed columns' cost, far below c.x
+    model = _model(SQUARE)
+    bound, _ = lagrangian_lower_bound(model, np.zeros(model.n_rows, dtype=np.int64), 40)
+    tampered["lower_bound"] = str(bound)
+    tampered["gap"] = str(Fraction(tampered["objective"]) - bound)
+    check = check_optimality_certificate(tampered, model)
+    assert not check.ok and "exceeds the tolerance" in check.reasons[0]
+
+
+def test_a_fractional_vertex_and_an_ilp_with_a_gap():
+    """The LP's fractional vertex is certified optimal; the ILP's point only within the integrality gap."""
+    from tumcheck.fig5 import hunt_model
+
+    model = hunt_model(HUNT)[0]
+    lp = solve_lp(model)
+    assert not lp.integrality.integral
+    cert = optimality_certificate(lp, HUNT)
+    assert cert["optimal"] and not cert["point"]["integral"]
+    check = verify_optimality_certificate(cert)  # rebuilt with the hunt's perturbed costs
+    assert check.ok and not check.integral and "vertex by exact rank" in check.checked[0]
+    gap, ilp = integrality_gap(model, lp)
+    ilp.dual = lp.dual
+    cert = optimality_certificate(ilp, HUNT)
+    check = verify_optimality_certificate(cert)
+    assert check.ok and check.integral and not check.optimal
+    assert float(check.gap) == pytest.approx(gap.absolute, abs=1e-8) and gap.absolute > 1e-6
+    assert "not certified" in cert["solver_note"]
+
+
+def test_cli_solve_writes_a_certificate_that_verify_rechecks(tmp_path, capsys):
+    out = tmp_path / "sq"
+    argv = ["solve", "--shape", "2", "2", "1", "--max-edge-sq", "5", "--boundary", "rect:2x2", "--conormal", "up"]
+    assert main([*argv, "--ilp", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "certified: ILP (8): an integral point of cost 17" in printed and "optimal within" in printed
+    assert main(["verify", str(out / "certificate.json")]) == 0
+    assert "OK: ILP (8): an integral point of cost 17" in capsys.readouterr().out
+    cert = json.loads((out / "certificate.json").read_text())
+    cert["point"]["support"].popitem()
+    (out / "bad.json").write_text(json.dumps(cert))
+    assert main(["verify", str(out / "bad.json")]) == 1
+    assert capsys.readouterr().out.startswith("REJECTED: the point is not in P")
+
+
+def test_cli_colgen_certificate_prices_the_whole_dictionary(tmp_path, capsys):
+    out = tmp_path / "cg"
+    argv = ["solve", "--shape", "3", "3", "1", "--max-edge-sq", "6", "--boundary", "rect:1x1+1+1@0"]
+    assert main([*argv, "--conormal", "outward", "--method", "colgen", "--no-gap", "--out", str(out)]) == 0
+    assert "certified: LP relaxation (9): an integral point" in capsys.readouterr().out
+    path = out / "certificate.json"
+    check = verify_optimality_certificate(path)
+    assert check.ok and check.optimal and "outside the restricted model" in check.checked[1]
+    cert = json.loads(path.read_text())
+    assert cert["instance"]["spec"]["method"] == "colgen"
+    # The restricted model's duals with a flag's dual raised: quadrangles outside now price negative.
+    row = max(cert["dual"]["numerators"], key=lambda i: abs(cert["dual"]["numerators"][i]))
+    cert["dual"]["numerators"][row] += 2**44
+    check = verify_optimality_certificate(cert)
+    assert not check.ok and any("recorded lower_bound" in r for r in check.reasons)
+
+
+def test_a_rebuild_too_large_for_this_machine_is_refused_up_front(square, capsys, tmp_path):
+    _, cert = square
+    big = json.loads(json.dumps(cert))
+    big["instance"]["spec"].update(shape=[200, 200, 200], max_edge_sq=9)
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(big))
+    assert main(["verify", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "refusing to build: estimated" in err and len(err.strip().splitlines()) == 1
