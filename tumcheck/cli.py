@@ -765,7 +765,7 @@ def _run_solve(args) -> int:
         if certificate is not None:
             from tumcheck.optimality import write_optimality_certificate
 
-            written.append(write_optimality_certificate(certificate, out / "certificate.json", result.model))
+            written.append(write_optimality_certificate(certificate, out / "certificate.json"))
         print("wrote " + ", ".join(str(p) for p in written))
     return 0 if result.status == "optimal" else 1
 

@@ -14,8 +14,10 @@ optimal within ``delta``; when ``x*`` is integral it solves the ILP (8) within
 
 An *optimality certificate* records the instance (the generator's parameters,
 pinned by SHA-256 digests of ``A`` and of the float64 costs), the point (its
-nonzero entries, as exact rationals), and the solver's dual ``y`` rounded to
-the grid ``k 2^-K`` (integers ``k``).  The costs are the exact rationals of
+nonzero entries, as exact rationals), and the solver's dual ``y`` rounded
+down to the grid ``k 2^-K`` (integers ``k``; the rows that differ from a
+default rule: 0, or column generation's extension, a third of the triangle's
+cost).  The costs are the exact rationals of
 their float64 values.  The checker recomputes
 
 * ``A x* = r`` and ``l <= x* <= u`` in integers over the common denominator
@@ -88,8 +90,8 @@ __all__ = [
 ]
 
 OPTIMALITY_KIND = "tumcheck optimality certificate"
-#: The dual's grid: ``y_i = k_i 2^-K``.
-DEFAULT_SCALE_BITS = 40
+#: The dual's grid: ``y_i = k_i 2^-K`` (fewer bits when the magnitudes need them).
+DEFAULT_SCALE_BITS = 50
 #: A point is called optimal when ``c.x - L <= OPTIMALITY_TOLERANCE * max(1, |c.x|)``.
 OPTIMALITY_TOLERANCE = 1e-9
 _INT64_SAFE = 2**62
@@ -133,7 +135,9 @@ def dyadic_dual(y: np.ndarray, model: Model, scale_bits: int = DEFAULT_SCALE_BIT
     scale = min(scale_bits, 60 - _bits(largest) - _bits(column_weight + 1))
     if scale < 0:
         raise InputError(f"costs or duals too large for a 64-bit certificate (largest {largest:.3g})")
-    return np.rint(np.ldexp(y, scale)).astype(np.int64), scale
+    # Rounded down: a triangle's flags then never sum above its cost by rounding (column generation's
+    # extension y = c_T / 3 prices outside triangles at exactly 0).
+    return np.floor(np.ldexp(y, scale)).astype(np.int64), scale
 
 
 def lagrangian_lower_bound(model: Model, k: np.ndarray, scale: int) -> tuple[Fraction, int]:
@@ -240,17 +244,63 @@ def _instance(model: Model, spec: dict) -> dict:
     }
 
 
+#: How a certificate's dual fills the rows it does not list.
+DUAL_DEFAULTS = ("zero", "third of the triangle's cost")
+
+
+def _default_dual(model: Model, rule: str, scale: int) -> np.ndarray:
+    """The dual numerators of the rows a certificate does not list: 0, or (D only; row ``3 t + s`` is a flag
+    of triangle ``t``) ``floor(2^K c_t / 3)``, the extension column generation uses outside its region."""
+    if rule == "zero":
+        return np.zeros(model.n_rows, dtype=np.int64)
+    if rule != DUAL_DEFAULTS[1] or model.formulation != "D":
+        raise ValueError(f"unknown dual default {rule!r} for a {model.formulation} model")
+    third = np.floor(np.ldexp(model.cost[: model.n_triangle_columns] / 3.0, scale)).astype(np.int64)
+    return np.repeat(third, 3)
+
+
+def _dual_record(model: Model, k: np.ndarray, scale: int) -> dict:
+    """The dual as the rule that fills most rows and the rows that differ from it (a compact file)."""
+    best = None
+    for rule in DUAL_DEFAULTS[: 2 if model.formulation == "D" else 1]:
+        listed = np.flatnonzero(k != _default_dual(model, rule, scale))
+        if best is None or listed.size < best[1].size:
+            best = (rule, listed)
+    rule, listed = best
+    return {
+        "scale_bits": scale,
+        "default": rule,
+        "numerators": dict(zip(map(str, listed.tolist()), k[listed].tolist(), strict=True)),
+    }
+
+
 def _restricted(spec: dict) -> bool:
     return spec.get("method") == "colgen"
 
 
 def _outside(spec: dict, k: np.ndarray, scale: int) -> tuple[Fraction, int]:
-    """Exact sum and count of the negative reduced costs of the quadrangles outside a column generation model."""
+    """Exact sum and count of the negative reduced costs of the quadrangles outside a column generation model.
+
+    ``d_q = c_q + y_a + y_b`` for quadrangle ``q`` on edge ``e`` with flags
+    ``a``, ``b`` (D has ``-1`` there).  When every quadrangle cost is at least
+    ``c_low`` (0 for the energies), an edge whose ``c_low + min y_plus +
+    min y_minus >= 0`` (exactly, in integers on the grid) holds no negative
+    one; only the other edges are priced, exactly
+    (:func:`tumcheck.colgen.certificates.exact_outside_pricing`).
+    """
     from tumcheck.colgen.certificates import exact_outside_pricing
 
     _, fans, costs, ids = colgen_restricted_model(spec)
-    y = [Fraction(int(v), 1 << scale) for v in k]
-    pricing = exact_outside_pricing(fans, costs, y, ids)
+    nonempty = np.flatnonzero(fans.k > 0)
+    doubtful = nonempty
+    low = math.floor(np.ldexp(costs.lower_bound, scale)) if np.isfinite(costs.lower_bound) else None
+    if low is not None and nonempty.size:
+        plus = k[3 * fans.plus_triangle + fans.side]
+        minus = k[3 * fans.minus_triangle + fans.side]
+        starts = fans.start[nonempty]
+        bound = low + np.minimum.reduceat(plus, starts) + np.minimum.reduceat(minus, starts)
+        doubtful = nonempty[bound < 0]
+    pricing = exact_outside_pricing(fans, costs, (k, scale), ids, edges=doubtful)
     return pricing.negative_sum, pricing.negative
 
 
@@ -268,7 +318,9 @@ def optimality_certificate(
     ``formulation``; a column generation result adds ``"method": "colgen"``
     and its ``quadrangle_ids``.  ``result.dual`` is the LP relaxation's row
     dual (for an ILP result from branch and cut, that of its LP relaxation).
-    Raises ``ValueError`` when the result has no point or no dual.
+    The certificate is checked against ``result.model`` before it is
+    returned.  Raises ``ValueError`` when the result has no point or no dual,
+    or the check fails.
     """
     from tumcheck import __version__
 
@@ -279,7 +331,7 @@ def optimality_certificate(
     x = _exact_point(result)
     k, scale = dyadic_dual(result.dual, model, scale_bits)
     bound, negative = lagrangian_lower_bound(model, k, scale)
-    outside_negative = 0
+    outside_negative, extra = 0, None
     if _restricted(spec):
         extra, outside_negative = _outside(spec, k, scale)
         bound += extra
@@ -287,7 +339,7 @@ def optimality_certificate(
     gap = objective - bound
     integral = bool(report is not None and report.integral)
     problem = "ILP (8)" if result.mip is not None else "LP relaxation (9)"
-    return {
+    certificate = {
         "kind": OPTIMALITY_KIND,
         "version": __version__,
         "statement": (
@@ -300,7 +352,7 @@ def optimality_certificate(
         "method": result.method,
         "instance": _instance(model, spec),
         "point": {"support": {str(j): str(v) for j, v in sorted(x.items())}, "integral": integral},
-        "dual": {"scale_bits": scale, "numerators": {str(i): int(v) for i, v in enumerate(k) if v}},
+        "dual": _dual_record(model, k, scale),
         "objective": str(objective),
         "objective_float": float(objective),
         "lower_bound": str(bound),
@@ -316,6 +368,10 @@ def optimality_certificate(
             else None
         ),
     }
+    check = check_optimality_certificate(certificate, model, outside=extra)
+    if not check.ok:
+        raise ValueError("certificate failed its own re-check: " + "; ".join(check.reasons))
+    return certificate
 
 
 def integral_lp(result: SolveResult) -> bool:
@@ -342,8 +398,11 @@ def _exact_point(result: SolveResult) -> dict[int, Fraction]:
     return point
 
 
-def check_optimality_certificate(certificate: dict, model: Model | None = None) -> OptimalityCheck:
-    """Re-check an optimality certificate exactly; ``model`` skips the rebuild (the writer's own check).
+def check_optimality_certificate(
+    certificate: dict, model: Model | None = None, *, outside: Fraction | None = None
+) -> OptimalityCheck:
+    """Re-check an optimality certificate exactly; ``model`` skips the rebuild (the writer's own check), and
+    ``outside`` the pricing outside a restricted model (its exact negative sum, just computed by the writer).
 
     Without ``model`` the instance is rebuilt from its spec and compared with
     the recorded digests, sizes, ``r`` and ``J``; a rebuild larger than this
@@ -379,7 +438,7 @@ def check_optimality_certificate(certificate: dict, model: Model | None = None) 
         reasons.append("the point is recorded integral but has a fractional entry")
     dual = certificate["dual"]
     scale = int(dual["scale_bits"])
-    k = np.zeros(model.n_rows, dtype=np.int64)
+    k = _default_dual(model, dual["default"], scale)
     for i, v in dual["numerators"].items():
         if not 0 <= int(i) < model.n_rows:
             reasons.append(f"dual row {i} is outside the model's {model.n_rows} rows")
@@ -387,7 +446,7 @@ def check_optimality_certificate(certificate: dict, model: Model | None = None) 
         k[int(i)] = int(v)
     bound, _ = lagrangian_lower_bound(model, k, scale)
     if _restricted(spec):
-        bound += _outside(spec, k, scale)[0]
+        bound += _outside(spec, k, scale)[0] if outside is None else outside
     objective = _objective(model, x)
     gap = objective - bound
     for name, value in (("objective", objective), ("lower_bound", bound), ("gap", gap)):
@@ -431,14 +490,10 @@ def verify_optimality_certificate(certificate: dict | str | Path) -> OptimalityC
     return check_optimality_certificate(certificate)
 
 
-def write_optimality_certificate(certificate: dict, path: str | Path, model: Model) -> Path:
-    """Check ``certificate`` against ``model`` (the writer's), then write it as compact JSON (never half-written)."""
-    check = check_optimality_certificate(certificate, model)
-    if not check.ok:
-        raise ValueError("certificate failed its own re-check: " + "; ".join(check.reasons))
-    path = Path(path)
-    write_text(path, json.dumps(certificate, separators=(",", ":")) + "\n")
-    return path
+def write_optimality_certificate(certificate: dict, path: str | Path) -> Path:
+    """Write a certificate of :func:`optimality_certificate` (checked when made) as compact JSON, whole or not
+    at all."""
+    return write_text(Path(path), json.dumps(certificate, separators=(",", ":")) + "\n")
 
 
 def describe(certificate: dict[str, Any]) -> str:

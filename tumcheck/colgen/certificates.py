@@ -146,13 +146,16 @@ def _exact_float_integers(values: np.ndarray) -> tuple[np.ndarray, int]:
 def exact_outside_pricing(
     fans: EdgeFans,
     costs: QuadrangleCosts,
-    y: Sequence[Fraction],
+    y: Sequence[Fraction] | tuple[np.ndarray, int],
     inside: np.ndarray,
     *,
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
     settled_edges: bool = True,
+    edges: np.ndarray | None = None,
 ) -> OutsidePricing:
     """Price every quadrangle not in ``inside`` (canonical ids) exactly for the rational row duals ``y``.
+
+    ``y`` is a sequence of rationals, or ``(k, K)`` for the dyadic dual ``k 2^-K`` (int64 ``k``).
 
     ``d_q = c_q + y_a + y_b`` (D has ``-1`` in the flag rows ``a``, ``b`` of
     quadrangle ``q``), with ``c_q`` the exact rational of its float64 cost.
@@ -166,7 +169,9 @@ def exact_outside_pricing(
     optimal face.  ``settled_edges=False`` skips the edges where ``d_q = c_q``
     (none of them can be negative when the costs are not): ``negative`` and
     ``least`` are then those of the other edges, ``zero`` and ``quadrangles``
-    count only them (a quick round of a certification loop).
+    count only them (a quick round of a certification loop).  ``edges``
+    prices only those edges (the caller has proved the others nonnegative);
+    the counts are then those of the edges priced.
 
     >>> from tumcheck.boundary import parse_boundary
     >>> from tumcheck.lattice import TriangleSpace
@@ -180,12 +185,18 @@ def exact_outside_pricing(
     """
     start = time.perf_counter()
     space = fans.space
-    if len(y) != 3 * space.n_oriented:
-        raise InputError(f"y has {len(y)} entries for the {3 * space.n_oriented} rows of D")
+    if isinstance(y, tuple):  # a dyadic dual (k, K): y = k 2^-K with int64 k, no Fraction per row
+        numerators = np.asarray(y[0], dtype=np.int64)
+        common = 1 << int(y[1])
+        dual_nonzero = numerators != 0
+        numerators = numerators.astype(object)
+    else:
+        common = math.lcm(*{v.denominator for v in y if v})
+        numerators = np.array([v.numerator * (common // v.denominator) for v in y], dtype=object)
+        dual_nonzero = np.array([bool(v) for v in y], dtype=bool)
+    if len(numerators) != 3 * space.n_oriented:
+        raise InputError(f"y has {len(numerators)} entries for the {3 * space.n_oriented} rows of D")
     inside = np.unique(np.asarray(inside, dtype=np.int64))
-    common = math.lcm(*{v.denominator for v in y if v})
-    numerators = np.array([v.numerator * (common // v.denominator) for v in y], dtype=object)
-    dual_nonzero = np.array([bool(v) for v in y], dtype=bool)
     edge_of_position = np.repeat(np.arange(space.n_edges, dtype=np.int64), fans.k)
     flags = np.concatenate([3 * fans.plus_triangle + fans.side, 3 * fans.minus_triangle + fans.side])
     touched = np.zeros(space.n_edges, dtype=bool)
@@ -193,6 +204,10 @@ def exact_outside_pricing(
     if costs.lower_bound < 0:
         touched[:] = True  # negative costs: no edge is settled by its costs alone
     nonempty = fans.k > 0
+    if edges is not None:
+        chosen = np.zeros(space.n_edges, dtype=bool)
+        chosen[np.asarray(edges, dtype=np.int64)] = True
+        nonempty &= chosen
     priced = negative = zero = 0
     least: Fraction | None = None
     argmin = -1
