@@ -158,3 +158,31 @@ def test_a_rebuild_too_large_for_this_machine_is_refused_up_front(square, capsys
     assert main(["verify", str(path)]) == 2
     err = capsys.readouterr().err
     assert "refusing to build: estimated" in err and len(err.strip().splitlines()) == 1
+
+
+def test_colgen_ilp_from_branch_and_cut_is_bounded_by_its_lp_relaxation():
+    """Willmore + 0.1 area around an outward unit square: every optimal LP vertex is fractional, LP < ILP."""
+    from tumcheck.colgen import solve_ilp_colgen
+
+    spec = {"shape": [3, 3, 3], "max_edge_sq": 5, "boundary": "rect:1x1+1+1@1", "conormal": "outward"}
+    spec.update(energy="willmore+area", area_weight=0.1)
+    space = TriangleSpace((3, 3, 3), 5)
+    boundary = parse_boundary(space, spec["boundary"], spec["conormal"])
+    ilp = solve_ilp_colgen(space, boundary, "willmore+area", area_weight=0.1)
+    assert ilp.status == "optimal" and ilp.mip["nodes"] >= 0 and ilp.dual is not None
+    spec.update(method="colgen", quadrangle_ids=ilp.details["quadrangle_ids"].tolist())
+    cert = optimality_certificate(ilp, spec)
+    check = verify_optimality_certificate(cert)
+    assert check.ok and check.integral and not check.optimal
+    assert float(check.lower_bound) == pytest.approx(22.4657564991, abs=1e-8)  # the LP optimum (README)
+    assert "not certified" in cert["solver_note"]
+
+
+def test_a_spec_that_does_not_rebuild_the_result_is_refused():
+    from tumcheck.colgen import solve_colgen
+
+    space = TriangleSpace((2, 2, 1), 5)
+    lp = solve_colgen(space, parse_boundary(space, "rect:2x2", "up"))
+    spec = dict(SQUARE, method="colgen", quadrangle_ids=lp.details["quadrangle_ids"].tolist(), energy="area")
+    with pytest.raises(ValueError, match="does not rebuild"):
+        optimality_certificate(lp, spec)

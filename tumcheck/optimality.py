@@ -278,7 +278,7 @@ def _restricted(spec: dict) -> bool:
     return spec.get("method") == "colgen"
 
 
-def _outside(spec: dict, k: np.ndarray, scale: int) -> tuple[Fraction, int]:
+def _outside(spec: dict, k: np.ndarray, scale: int, model: Model | None = None) -> tuple[Fraction, int]:
     """Exact sum and count of the negative reduced costs of the quadrangles outside a column generation model.
 
     ``d_q = c_q + y_a + y_b`` for quadrangle ``q`` on edge ``e`` with flags
@@ -290,7 +290,10 @@ def _outside(spec: dict, k: np.ndarray, scale: int) -> tuple[Fraction, int]:
     """
     from tumcheck.colgen.certificates import exact_outside_pricing
 
-    _, fans, costs, ids = colgen_restricted_model(spec)
+    rebuilt, fans, costs, ids = colgen_restricted_model(spec)
+    if model is not None and (rebuilt.n_cols != model.n_cols or not np.array_equal(rebuilt.cost, model.cost)):
+        # e.g. a result of explicit costs: the spec names the energies, and would price the outside with them
+        raise ValueError("the spec does not rebuild this result's restricted model and costs: nothing to certify")
     nonempty = np.flatnonzero(fans.k > 0)
     doubtful = nonempty
     low = math.floor(np.ldexp(costs.lower_bound, scale)) if np.isfinite(costs.lower_bound) else None
@@ -333,7 +336,7 @@ def optimality_certificate(
     bound, negative = lagrangian_lower_bound(model, k, scale)
     outside_negative, extra = 0, None
     if _restricted(spec):
-        extra, outside_negative = _outside(spec, k, scale)
+        extra, outside_negative = _outside(spec, k, scale, model)
         bound += extra
     objective = _objective(model, x)
     gap = objective - bound

@@ -266,6 +266,10 @@ def solve_ilp_colgen(
         mip={"gap": float(info.mip_gap), "dual_bound": float(info.mip_dual_bound), "nodes": int(info.mip_node_count)},
         details=details,
     )
+    # The reduced model is a restricted one (its quadrangles named for certificates); the LP's duals bound every
+    # point of (9), hence every integer point of the reduced model, from below.
+    details["quadrangle_ids"] = kept_ids
+    result.dual = lp.dual
     if status == "optimal" or (status == "time_limit" and int(info.primal_solution_status) == 2):
         x = np.asarray(mip.getSolution().col_value)
         result.x = x
