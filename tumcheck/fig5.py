@@ -32,7 +32,6 @@ the certificate's claims are exact.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import time
 from collections.abc import Iterable, Sequence
@@ -46,7 +45,17 @@ import numpy as np
 from tumcheck.errors import InputError
 from tumcheck.faces import reduced_costs  # the one exact reduced-cost routine
 from tumcheck.files import write_text
+from tumcheck.instances import (  # the spec helpers live there; the public names stay importable from here
+    energy_instance,
+    face_model,
+    hunt_boundary,
+    hunt_cost,
+    hunt_model,
+    matrix_digest,
+    space_of,
+)
 from tumcheck.lattice import TriangleSpace
+from tumcheck.optimality import describe, optimality_certificate, write_optimality_certificate
 from tumcheck.solve import (
     Model,
     build_model,
@@ -79,7 +88,6 @@ __all__ = [
     "draw_face_pair",
 ]
 
-DEFAULT_DENOMINATOR = 10**6
 HUNT_TIME_LIMIT = 120.0
 
 # The series, in increasing richness of the triangle space.
@@ -123,80 +131,7 @@ FIG5_CASES: list[dict[str, Any]] = [
 ]
 
 
-# ============================================================== boundaries
-def hunt_boundary(space: TriangleSpace, boundary: str, conormal: str):
-    """A boundary from a spec: anything :func:`tumcheck.boundary.parse_boundary` reads (``saddle:W[@Z]`` too).
-
-    >>> b = hunt_boundary(TriangleSpace((2, 2, 1), 2), "saddle:2", "centroid")
-    >>> b.n_segments, b.conormal
-    (8, 'given')
-    """
-    from tumcheck.boundary import parse_boundary
-
-    return parse_boundary(space, boundary, conormal)
-
-
-# =================================================================== costs
-def hunt_cost(model: Model, perturbation: dict | None, seed: int, denominator: int = DEFAULT_DENOMINATOR) -> np.ndarray:
-    """Integer numerators ``N`` of the hunt's exact cost ``N / denominator`` (seeded, reproducible).
-
-    ``perturbation`` ``{"kind": ..., "scale": s}`` with ``w`` the model's
-    energy, ``m`` the mean of its positive entries and ``u ~ U[0, 1)`` drawn
-    from ``numpy.random.default_rng(seed)``, one per column:
-
-    * ``"none"``: ``w``;
-    * ``"additive"``: ``w + s * m * u`` (all columns, ties broken; stays >= 0);
-    * ``"relative"``: ``w * (1 + s * (2u - 1))`` (zero weights stay 0);
-    * ``"random"``: ``s * m * u``, ignoring ``w`` -- a control that probes the
-      polytope itself.
-
-    >>> from tumcheck.lattice import TriangleSpace
-    >>> from tumcheck.boundary import rectangle
-    >>> space = TriangleSpace((1, 1, 1), 2)
-    >>> model = build_model(space, rectangle(space, 1, 1, conormal="up"))
-    >>> hunt_cost(model, {"kind": "additive", "scale": 0.1}, seed=1)[:3].tolist()
-    [131566, 244321, 37057]
-    """
-    w = np.asarray(model.cost, dtype=np.float64)
-    kind = (perturbation or {}).get("kind", "none")
-    scale = float((perturbation or {}).get("scale", 0.0))
-    if scale < 0 or not np.isfinite(scale):
-        raise InputError(f"perturbation scale {scale!r} must be a finite non-negative number")
-    rng = np.random.default_rng(seed)
-    u = rng.random(model.n_cols)
-    positive = w[w > 0]
-    mean = float(positive.mean()) if positive.size else 1.0
-    if kind == "none":
-        cost = w
-    elif kind == "additive":
-        cost = w + scale * mean * u
-    elif kind == "relative":
-        cost = w * (1.0 + scale * (2.0 * u - 1.0))
-    elif kind == "random":
-        cost = scale * mean * u
-    else:
-        raise InputError(f"unknown perturbation kind {kind!r}: expected none, additive, relative, random")
-    return np.round(cost * denominator).astype(np.int64)
-
-
 # ==================================================================== hunt
-def _space_of(spec: dict) -> TriangleSpace:
-    try:
-        return TriangleSpace(tuple(spec["shape"]), int(spec["max_edge_sq"]))
-    except KeyError as exc:
-        raise InputError(f"hunt spec lacks {exc.args[0]!r}") from None
-
-
-def hunt_model(spec: dict) -> tuple[Model, np.ndarray, int]:
-    """The model of a hunt spec with its exact cost: ``(model with float cost, numerators, denominator)``."""
-    space = _space_of(spec)
-    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
-    model = build_model(space, boundary, spec.get("energy", "willmore"), "D", bool(spec.get("drop_flat_folds", False)))
-    denominator = int(spec.get("denominator", DEFAULT_DENOMINATOR))
-    numerators = hunt_cost(model, spec.get("perturbation"), int(spec.get("seed", 0)), denominator)
-    return model.with_cost(numerators / denominator), numerators, denominator
-
-
 def hunt_task(spec: dict) -> dict:
     """Solve one LP of the hunt and report its integrality (plain data, for a sweep runner).
 
@@ -234,53 +169,6 @@ def hunt_task(spec: dict) -> dict:
         "seconds": time.perf_counter() - start,
     }
     return out
-
-
-def _energy_instance(spec: dict):
-    """``(space, boundary, energy, area_weight, drop_flat_folds)`` of an unperturbed face-hunt spec."""
-    space = _space_of(spec)
-    boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
-    weight = spec.get("area_weight")
-    weight = None if weight is None else float(weight)
-    return space, boundary, spec.get("energy", "willmore"), weight, bool(spec.get("drop_flat_folds", False))
-
-
-def colgen_restricted_model(spec: dict):
-    """``(model, fans, costs, ids)``: the restricted model of a column generation spec (every triangle and the
-    quadrangles ``spec["quadrangle_ids"]``, :func:`tumcheck.colgen.certificates.restricted_model`)."""
-    from tumcheck.colgen.certificates import restricted_model
-    from tumcheck.colgen.costs import QuadrangleCosts
-    from tumcheck.colgen.fans import EdgeFans
-
-    space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
-    fans = EdgeFans(space, drop_flat_folds)
-    costs = QuadrangleCosts(fans, energy, area_weight=weight)
-    ids = np.unique(np.asarray(spec["quadrangle_ids"], dtype=np.int64))
-    if ids.size and (ids[0] < 0 or ids[-1] >= fans.n_quadrangles):
-        raise InputError(f"quadrangle id outside 0..{fans.n_quadrangles - 1} in the spec")
-    return restricted_model(fans, costs, boundary, ids, boundary.name), fans, costs, ids
-
-
-def face_model(spec: dict) -> tuple[Model, list[Fraction]]:
-    """The model of a face-hunt spec and its exact cost vector.
-
-    A column generation spec (``"method": "colgen"`` with ``quadrangle_ids``)
-    gives its restricted model (:func:`colgen_restricted_model`).
-    Unperturbed specs (no ``perturbation`` or kind ``"none"``) take the
-    energy (``energy``, ``area_weight``) as built, with the costs as the exact
-    rationals of their float64 values; perturbed ones take the hunt's
-    rational costs ``N / denominator`` (:func:`hunt_model`).
-    """
-    kind = (spec.get("perturbation") or {}).get("kind", "none")
-    if spec.get("method") == "colgen" and "quadrangle_ids" in spec:
-        model = colgen_restricted_model(spec)[0]
-        return model, [Fraction(float(c)) for c in model.cost]
-    if kind != "none":
-        model, numerators, denominator = hunt_model(spec)
-        return model, [Fraction(int(n), denominator) for n in numerators]
-    space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
-    model = build_model(space, boundary, energy, "D", drop_flat_folds, area_weight=weight)
-    return model, [Fraction(float(c)) for c in model.cost]
 
 
 def face_task(spec: dict) -> dict:
@@ -362,7 +250,7 @@ def _explore_colgen_spec(spec: dict, base: dict, start: float):
     try:
         if (spec.get("perturbation") or {}).get("kind", "none") != "none":
             raise InputError("the column generation face hunt takes the unperturbed energies only")
-        space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
+        space, boundary, energy, weight, drop_flat_folds = energy_instance(spec)
         found = explore_colgen_face(
             space,
             boundary,
@@ -618,15 +506,6 @@ def run_hunt(specs: Iterable[dict], out: str | Path | None = None, *, progress: 
 
 
 # =========================================================== certificates
-def _matrix_digest(model: Model) -> str:
-    """SHA-256 of D's CSC arrays (int64 indptr and indices, int8 data): pins the generator's output."""
-    A = model.matrix.matrix
-    h = hashlib.sha256()
-    for array, dtype in ((A.indptr, np.int64), (A.indices, np.int64), (A.data, np.int8)):
-        h.update(np.ascontiguousarray(array, dtype=dtype).tobytes())
-    return h.hexdigest()
-
-
 def certify_fractional(spec: dict, *, ilp_time_limit: float | None = 600.0) -> dict:
     """Solve a hunt spec, and certify its fractional optimum exactly; returns the certificate dict.
 
@@ -674,7 +553,7 @@ def certify_fractional(spec: dict, *, ilp_time_limit: float | None = 600.0) -> d
             "n_rows": model.n_rows,
             "n_cols": model.n_cols,
             "nnz": int(model.matrix.matrix.nnz),
-            "matrix_sha256": _matrix_digest(model),
+            "matrix_sha256": matrix_digest(model),
             "rhs_rows": np.flatnonzero(model.rhs).tolist(),
             "fixed_columns": model.fixed.tolist(),
         },
@@ -764,7 +643,7 @@ def verify_fractional_certificate(certificate: dict | str | Path) -> FractionalC
     space = TriangleSpace(tuple(instance["shape"]), int(instance["max_edge_sq"]))
     boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
     model = build_model(space, boundary, spec.get("energy", "willmore"), "D", bool(instance["drop_flat_folds"]))
-    if _matrix_digest(model) != instance["matrix_sha256"]:
+    if matrix_digest(model) != instance["matrix_sha256"]:
         reasons.append("the rebuilt D differs from the certified one (matrix_sha256)")
     if np.flatnonzero(model.rhs).tolist() != instance["rhs_rows"]:
         reasons.append("the rebuilt r' differs from the certified one")
@@ -827,7 +706,8 @@ def fig5_case(
 
     Returns plain data: sizes, times, objective, the integrality report (how
     many fractional entries, which exact values), mesh statistics, file names,
-    and, when fractional, the ILP comparison.  A case with a ``perturbation``
+    the optimality certificate written to ``out/certificates/NAME.json``
+    (:mod:`tumcheck.optimality`) and, when fractional, the ILP comparison.  A case with a ``perturbation``
     (and ``seed``) uses the hunt's exact cost (:func:`hunt_model`).
     """
     from tumcheck.surface import SurfaceMesh, mesh_statistics, render_png, write_mesh
@@ -838,7 +718,7 @@ def fig5_case(
         model, _, _ = hunt_model(case)
         space, boundary = model.space, model.boundary
     else:
-        space = _space_of(case)
+        space = space_of(case)
         boundary = hunt_boundary(space, case["boundary"], case.get("conormal", "inward"))
         model = build_model(space, boundary, case.get("energy", "willmore"), progress=progress)
     lp = solve_lp(model, time_limit=time_limit, progress=progress)
@@ -875,6 +755,12 @@ def fig5_case(
         row["picture"] = render_png(mesh, out / f"{case['name']}.png", title=title).name
         row["obj"] = write_mesh(mesh, out / f"{case['name']}.obj").name
         row["ply"] = write_mesh(mesh, out / f"{case['name']}.ply").name
+    if lp.status == "optimal" and lp.dual is not None and report is not None:
+        # The LP optimum's certificate (point checked in integers, exact dual bound), re-checked by the report.
+        certificate = optimality_certificate(lp, {k: v for k, v in case.items() if k != "name"})
+        path = write_optimality_certificate(certificate, out / "certificates" / f"{case['name']}.json")
+        row["certificate"] = str(path.relative_to(out))
+        row["certified"] = describe(certificate)
     if lp.status == "optimal" and report is not None and not report.integral:
         gap, _ = integrality_gap(model, lp, time_limit=ilp_time_limit, progress=progress)
         row["gap"] = gap.as_dict()
@@ -916,6 +802,8 @@ def write_series_markdown(rows: list[dict], path: str | Path) -> Path:
     lines.append("")
     for r in rows:
         lines.append(f"- **{r['name']}**: {r['check']}.")
+        if "certified" in r:
+            lines.append(f"  Certified ([{r['certificate']}]({r['certificate']})): {r['certified']}.")
         if "picture" in r:
             lines.append(f"  Mesh: {r.get('mesh_summary')}.")
         if "gap" in r:
@@ -947,8 +835,8 @@ def fig5_series(
     >>> with tempfile.TemporaryDirectory() as out:
     ...     rows = fig5_series(out, FIG5_CASES[:1])
     ...     files = sorted(p.name for p in Path(out).iterdir())
-    >>> rows[0]["integral"], rows[0]["objective"], files[:3]
-    (True, 0.0, ['fig5.json', 'fig5.md', 'flat-2x2.obj'])
+    >>> rows[0]["integral"], rows[0]["objective"], rows[0]["certificate"], files[:4]
+    (True, 0.0, 'certificates/flat-2x2.json', ['certificates', 'fig5.json', 'fig5.md', 'flat-2x2.obj'])
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

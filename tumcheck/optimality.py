@@ -69,8 +69,8 @@ from typing import Any
 import numpy as np
 
 from tumcheck.errors import InputError
-from tumcheck.fig5 import _energy_instance, _matrix_digest, _space_of, colgen_restricted_model, hunt_model
 from tumcheck.files import write_text
+from tumcheck.instances import colgen_restricted_model, energy_instance, hunt_model, matrix_digest, space_of
 from tumcheck.solve import Model, SolveResult, available_memory_gb, build_model, check_memory, estimate_memory
 from tumcheck.ties import _cost_digest
 
@@ -237,7 +237,7 @@ def _instance(model: Model, spec: dict) -> dict:
         "n_rows": model.n_rows,
         "n_cols": model.n_cols,
         "nnz": int(model.matrix.matrix.nnz),
-        "matrix_sha256": _matrix_digest(model),
+        "matrix_sha256": matrix_digest(model),
         "cost_sha256": _cost_digest(model.cost),
         "rhs_rows": np.flatnonzero(model.rhs).tolist(),
         "fixed_columns": model.fixed.tolist(),
@@ -424,7 +424,7 @@ def check_optimality_certificate(
         for key, value in (("n_rows", model.n_rows), ("n_cols", model.n_cols), ("nnz", int(model.matrix.matrix.nnz))):
             if instance[key] != value:
                 reasons.append(f"the rebuilt model has {key} {value}, the certificate {instance[key]}")
-        if not reasons and _matrix_digest(model) != instance["matrix_sha256"]:
+        if not reasons and matrix_digest(model) != instance["matrix_sha256"]:
             reasons.append("the rebuilt A differs from the certified one (matrix_sha256)")
         if _cost_digest(model.cost) != instance["cost_sha256"]:
             reasons.append("the rebuilt float64 costs differ from the certified ones (cost_sha256)")
@@ -471,7 +471,7 @@ def _refuse_if_too_large(spec: dict) -> None:
     """``InputError`` with the estimate when the full model of ``spec`` exceeds the memory available here
     (checked before the boundary is parsed: that alone enumerates the space's triangles)."""
     if not _restricted(spec):
-        check_memory(estimate_memory(_space_of(spec), spec.get("formulation", "D")), available_memory_gb())
+        check_memory(estimate_memory(space_of(spec), spec.get("formulation", "D")), available_memory_gb())
 
 
 def _rebuild(spec: dict) -> Model:
@@ -479,7 +479,7 @@ def _rebuild(spec: dict) -> Model:
     the generator's."""
     if _restricted(spec):
         return colgen_restricted_model(spec)[0]
-    space, boundary, energy, weight, drop_flat_folds = _energy_instance(spec)
+    space, boundary, energy, weight, drop_flat_folds = energy_instance(spec)
     formulation = spec.get("formulation", "D")
     if (spec.get("perturbation") or {}).get("kind", "none") != "none":
         return hunt_model(spec)[0]
@@ -496,7 +496,9 @@ def verify_optimality_certificate(certificate: dict | str | Path) -> OptimalityC
 def write_optimality_certificate(certificate: dict, path: str | Path) -> Path:
     """Write a certificate of :func:`optimality_certificate` (checked when made) as compact JSON, whole or not
     at all."""
-    return write_text(Path(path), json.dumps(certificate, separators=(",", ":")) + "\n")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return write_text(path, json.dumps(certificate, separators=(",", ":")) + "\n")
 
 
 def describe(certificate: dict[str, Any]) -> str:

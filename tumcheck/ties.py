@@ -43,7 +43,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from tumcheck.faces import FaceResult, FaceVertex, PlainMatrix, exact_vertex_check, lagrangian_bound, reduced_costs
-from tumcheck.fig5 import _matrix_digest, face_model
+from tumcheck.instances import face_model, matrix_digest
 from tumcheck.solve import Model, exact_solve, load_model, new_highs
 
 __all__ = [
@@ -101,7 +101,7 @@ def _instance(model: Model, spec: dict | None, cost: Sequence[Fraction] | None =
         "n_rows": model.n_rows,
         "n_cols": model.n_cols,
         "nnz": int(model.matrix.matrix.nnz),
-        "matrix_sha256": _matrix_digest(model),
+        "matrix_sha256": matrix_digest(model),
         "rhs_rows": np.flatnonzero(model.rhs).tolist(),
         "fixed_columns": model.fixed.tolist(),
     }
@@ -123,7 +123,7 @@ def _rebuild(certificate: dict) -> tuple[Model | None, list[Fraction] | None, li
         return (*_explicit_model(instance["explicit"]), [])
     model, cost = face_model(instance["spec"])
     reasons = []
-    if _matrix_digest(model) != instance["matrix_sha256"]:
+    if matrix_digest(model) != instance["matrix_sha256"]:
         reasons.append("the rebuilt D differs from the certified one (matrix_sha256)")
     if np.flatnonzero(model.rhs).tolist() != instance["rhs_rows"]:
         reasons.append("the rebuilt r' differs from the certified one")
@@ -139,7 +139,7 @@ def _outside_reasons(spec: dict, y: list[Fraction]) -> list[str]:
     """A column generation certificate's model is restricted: its dual must price the rest of the dictionary
     (:func:`tumcheck.colgen.certificates.exact_outside_pricing`) for ``L(y)`` to bound the whole LP."""
     from tumcheck.colgen.certificates import exact_outside_pricing
-    from tumcheck.fig5 import colgen_restricted_model
+    from tumcheck.instances import colgen_restricted_model
 
     _, fans, costs, ids = colgen_restricted_model(spec)
     pricing = exact_outside_pricing(fans, costs, y, ids)
