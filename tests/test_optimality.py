@@ -7,6 +7,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from test_fig5 import SMALL_SPEC
 
 from tumcheck.boundary import parse_boundary
 from tumcheck.cli import main
@@ -22,14 +23,7 @@ from tumcheck.verify import verify
 
 SQUARE = {"shape": [2, 2, 1], "max_edge_sq": 5, "boundary": "rect:2x2", "conormal": "up"}
 # A seeded perturbation of the Willmore costs whose LP optimum is half-integral, with LP < ILP.
-HUNT = {
-    "shape": [2, 2, 1],
-    "max_edge_sq": 3,
-    "boundary": "rect:1x1+1+1",
-    "conormal": "up",
-    "perturbation": {"kind": "relative", "scale": 1.0},
-    "seed": 0,
-}
+HUNT = SMALL_SPEC
 
 
 def _model(spec):
@@ -73,7 +67,7 @@ def test_the_bound_is_a_lower_bound_for_any_dual(square):
         ("point", lambda c: c["point"]["support"].update({"0": "1/2"}), "not in P"),
         ("dual", lambda c: c["dual"]["numerators"].update({"0": 2**45}), "recorded lower_bound"),
         ("instance", lambda c: c["instance"]["spec"].update(max_edge_sq=4), "n_cols"),
-        ("instance", lambda c: c["instance"]["spec"].update(boundary="rect:1x1+0+0"), "r differs"),
+        ("instance", lambda c: c["instance"]["spec"].update(boundary="rect:1x1+0+0"), "r' differs"),
         ("instance", lambda c: c["instance"]["spec"].update(boundary="rect:2x2+0+0@1"), "cannot be built"),
     ],
 )

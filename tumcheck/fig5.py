@@ -51,6 +51,7 @@ from tumcheck.instances import (  # the spec helpers live there; the public name
     hunt_boundary,
     hunt_cost,
     hunt_model,
+    instance_mismatches,
     matrix_digest,
     space_of,
 )
@@ -643,12 +644,7 @@ def verify_fractional_certificate(certificate: dict | str | Path) -> FractionalC
     space = TriangleSpace(tuple(instance["shape"]), int(instance["max_edge_sq"]))
     boundary = hunt_boundary(space, spec["boundary"], spec.get("conormal", "inward"))
     model = build_model(space, boundary, spec.get("energy", "willmore"), "D", bool(instance["drop_flat_folds"]))
-    if matrix_digest(model) != instance["matrix_sha256"]:
-        reasons.append("the rebuilt D differs from the certified one (matrix_sha256)")
-    if np.flatnonzero(model.rhs).tolist() != instance["rhs_rows"]:
-        reasons.append("the rebuilt r' differs from the certified one")
-    if model.fixed.tolist() != instance["fixed_columns"]:
-        reasons.append("the rebuilt conormal triangles J differ from the certified ones")
+    reasons.extend(instance_mismatches(model, instance))
     if reasons:
         return FractionalCheck(False, reasons)
     denominator = int(certificate["cost"]["denominator"])

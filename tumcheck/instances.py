@@ -38,6 +38,8 @@ __all__ = [
     "colgen_restricted_model",
     "face_model",
     "matrix_digest",
+    "cost_digest",
+    "instance_mismatches",
 ]
 
 DEFAULT_DENOMINATOR = 10**6
@@ -168,3 +170,31 @@ def matrix_digest(model: Model) -> str:
     for array, dtype in ((A.indptr, np.int64), (A.indices, np.int64), (A.data, np.int8)):
         h.update(np.ascontiguousarray(array, dtype=dtype).tobytes())
     return h.hexdigest()
+
+
+def cost_digest(cost: np.ndarray) -> str:
+    """SHA-256 of a cost vector's float64 values (little-endian): pins the exact rationals a certificate uses."""
+    return hashlib.sha256(np.ascontiguousarray(cost, dtype="<f8").tobytes()).hexdigest()
+
+
+def instance_mismatches(model: Model, record: dict, cost_sha256: str | None = None) -> list[str]:
+    """How a rebuilt ``model`` differs from a certificate's record of its instance: the digest of its matrix
+    (``matrix_sha256``), the rows with ``r' != 0`` (``rhs_rows``), the fixed columns J (``fixed_columns``) and,
+    when given, the costs' digest; ``[]`` when it is the same.
+
+    >>> spec = {"shape": [1, 1, 1], "max_edge_sq": 2, "boundary": "rect:1x1", "conormal": "up"}
+    >>> model, _ = face_model(spec)
+    >>> record = {"matrix_sha256": matrix_digest(model), "rhs_rows": [], "fixed_columns": model.fixed.tolist()}
+    >>> instance_mismatches(model, record)
+    ["the rebuilt r' differs from the certified one"]
+    """
+    reasons = []
+    if matrix_digest(model) != record["matrix_sha256"]:
+        reasons.append("the rebuilt D differs from the certified one (matrix_sha256)")
+    if np.flatnonzero(model.rhs).tolist() != record["rhs_rows"]:
+        reasons.append("the rebuilt r' differs from the certified one")
+    if model.fixed.tolist() != record["fixed_columns"]:
+        reasons.append("the rebuilt conormal triangles J differ from the certified ones")
+    if cost_sha256 is not None and cost_digest(model.cost) != cost_sha256:
+        reasons.append("the rebuilt float64 costs differ from the certified ones (cost sha256)")
+    return reasons

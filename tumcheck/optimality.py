@@ -70,9 +70,16 @@ import numpy as np
 
 from tumcheck.errors import InputError
 from tumcheck.files import write_text
-from tumcheck.instances import colgen_restricted_model, energy_instance, hunt_model, matrix_digest, space_of
+from tumcheck.instances import (
+    colgen_restricted_model,
+    cost_digest,
+    energy_instance,
+    hunt_model,
+    instance_mismatches,
+    matrix_digest,
+    space_of,
+)
 from tumcheck.solve import Model, SolveResult, available_memory_gb, build_model, check_memory, estimate_memory
-from tumcheck.ties import _cost_digest
 
 __all__ = [
     "OPTIMALITY_KIND",
@@ -238,7 +245,7 @@ def _instance(model: Model, spec: dict) -> dict:
         "n_cols": model.n_cols,
         "nnz": int(model.matrix.matrix.nnz),
         "matrix_sha256": matrix_digest(model),
-        "cost_sha256": _cost_digest(model.cost),
+        "cost_sha256": cost_digest(model.cost),
         "rhs_rows": np.flatnonzero(model.rhs).tolist(),
         "fixed_columns": model.fixed.tolist(),
     }
@@ -424,14 +431,8 @@ def check_optimality_certificate(
         for key, value in (("n_rows", model.n_rows), ("n_cols", model.n_cols), ("nnz", int(model.matrix.matrix.nnz))):
             if instance[key] != value:
                 reasons.append(f"the rebuilt model has {key} {value}, the certificate {instance[key]}")
-        if not reasons and matrix_digest(model) != instance["matrix_sha256"]:
-            reasons.append("the rebuilt A differs from the certified one (matrix_sha256)")
-        if _cost_digest(model.cost) != instance["cost_sha256"]:
-            reasons.append("the rebuilt float64 costs differ from the certified ones (cost_sha256)")
-        if np.flatnonzero(model.rhs).tolist() != instance["rhs_rows"]:
-            reasons.append("the rebuilt r differs from the certified one")
-        if model.fixed.tolist() != instance["fixed_columns"]:
-            reasons.append("the rebuilt conormal triangles J differ from the certified ones")
+        if not reasons:
+            reasons.extend(instance_mismatches(model, instance, instance["cost_sha256"]))
         if reasons:
             return OptimalityCheck(False, reasons)
     x = {int(j): Fraction(v) for j, v in certificate["point"]["support"].items() if Fraction(v) != 0}

@@ -31,7 +31,6 @@ True
 
 from __future__ import annotations
 
-import hashlib
 import json
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -43,7 +42,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from tumcheck.faces import FaceResult, FaceVertex, PlainMatrix, exact_vertex_check, lagrangian_bound, reduced_costs
-from tumcheck.instances import face_model, matrix_digest
+from tumcheck.instances import cost_digest, face_model, instance_mismatches, matrix_digest
 from tumcheck.solve import Model, exact_solve, load_model, new_highs
 
 __all__ = [
@@ -78,10 +77,6 @@ class CertificateCheck:
 
 
 # ================================================================ helpers
-def _cost_digest(cost: np.ndarray) -> str:
-    return hashlib.sha256(np.ascontiguousarray(cost, dtype="<f8").tobytes()).hexdigest()
-
-
 def _instance(model: Model, spec: dict | None, cost: Sequence[Fraction] | None = None) -> dict:
     if spec is None:  # an explicit model: the matrix, r, J and the exact costs written out
         A = sp.csc_array(model.matrix.matrix)
@@ -112,7 +107,7 @@ def _cost_record(model: Model, spec: dict | None) -> dict:
         return {"kind": "explicit exact rationals (instance.explicit.cost)"}
     kind = (spec.get("perturbation") or {}).get("kind", "none")
     if kind == "none":
-        return {"kind": "float64 energy, exact rationals of the float64 values", "sha256": _cost_digest(model.cost)}
+        return {"kind": "float64 energy, exact rationals of the float64 values", "sha256": cost_digest(model.cost)}
     return {"kind": "hunt rationals N / denominator", "spec": spec.get("perturbation"), "seed": spec.get("seed", 0)}
 
 
@@ -122,16 +117,7 @@ def _rebuild(certificate: dict) -> tuple[Model | None, list[Fraction] | None, li
     if "explicit" in instance:
         return (*_explicit_model(instance["explicit"]), [])
     model, cost = face_model(instance["spec"])
-    reasons = []
-    if matrix_digest(model) != instance["matrix_sha256"]:
-        reasons.append("the rebuilt D differs from the certified one (matrix_sha256)")
-    if np.flatnonzero(model.rhs).tolist() != instance["rhs_rows"]:
-        reasons.append("the rebuilt r' differs from the certified one")
-    if model.fixed.tolist() != instance["fixed_columns"]:
-        reasons.append("the rebuilt conormal triangles J differ from the certified ones")
-    record = certificate["cost"]
-    if "sha256" in record and _cost_digest(model.cost) != record["sha256"]:
-        reasons.append("the rebuilt float64 costs differ from the certified ones (cost sha256)")
+    reasons = instance_mismatches(model, instance, certificate["cost"].get("sha256"))
     return (None, None, reasons) if reasons else (model, cost, [])
 
 
