@@ -795,7 +795,11 @@ def _certify_solution(args, space, result):
     spec = _solve_spec(args, space)
     if args.method == "colgen":
         spec.update(method="colgen", quadrangle_ids=np.asarray(result.details["quadrangle_ids"]).tolist())
-    certificate = optimality_certificate(result, spec)
+    try:
+        certificate = optimality_certificate(result, spec)
+    except ValueError as exc:  # e.g. a fractional point whose vertex was not proved: nothing more is claimed
+        print(f"not certified: {exc}")
+        return None
     print("certified: " + describe(certificate) + ("" if args.out else " (--out writes the certificate)"))
     return certificate
 
