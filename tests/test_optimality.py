@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -180,3 +181,21 @@ def test_a_spec_that_does_not_rebuild_the_result_is_refused():
     spec = dict(SQUARE, method="colgen", quadrangle_ids=lp.details["quadrangle_ids"].tolist(), energy="area")
     with pytest.raises(ValueError, match="does not rebuild"):
         optimality_certificate(lp, spec)
+
+
+SHIPPED = sorted((Path(__file__).resolve().parent.parent / "proofs").glob("optimal-*.json"))
+
+
+def test_the_shipped_optimality_certificates_are_there():
+    assert [p.name for p in SHIPPED] == ["optimal-hemisphere-r3-k9.json"]
+
+
+@pytest.mark.heavy
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+def test_a_shipped_optimality_certificate_is_verified(path):
+    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns): the ILP optimum 40.6210628235 (README)."""
+    check = verify(path)
+    assert check.ok and check.kind == "optimality certificate", check.reasons
+    cert = json.loads(path.read_text())
+    assert cert["problem"] == "ILP (8)" and cert["point"]["integral"] and cert["optimal"]
+    assert cert["instance"]["n_cols"] == 9_868_208 and round(cert["objective_float"], 10) == 40.6210628235

@@ -10,8 +10,9 @@ from tumcheck.certificate import SCHEMA, verify_certificate
 
 PROOFS = Path(__file__).resolve().parent.parent / "proofs"
 # proofs/fractional-*.json are certificates of fractional LP optima (another format), re-checked by the solver's tests;
-# proofs/gap-*.json and tie-*.json (strict gaps, ties) by tests/test_ties.py.
-OTHER_KINDS = ("fractional-", "gap-", "tie-", "fig5-unperturbed-data")
+# proofs/gap-*.json and tie-*.json (strict gaps, ties) by tests/test_ties.py; optimal-*.json (optimal solutions)
+# by tests/test_optimality.py.
+OTHER_KINDS = ("fractional-", "gap-", "tie-", "fig5-unperturbed-data", "optimal-")
 
 
 def certificates() -> list[Path]:
