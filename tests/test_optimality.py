@@ -199,3 +199,18 @@ def test_a_shipped_optimality_certificate_is_verified(path):
     cert = json.loads(path.read_text())
     assert cert["problem"] == "ILP (8)" and cert["point"]["integral"] and cert["optimal"]
     assert cert["instance"]["n_cols"] == 9_868_208 and round(cert["objective_float"], 10) == 40.6210628235
+
+
+def test_a_run_stopped_by_its_time_limit_certifies_the_bound_of_its_dual(square):
+    """Any dual bounds the LP from below: the certificate of a stopped run holds the bound alone."""
+    from dataclasses import replace
+
+    lp, _ = square
+    stopped = replace(lp, status="time_limit", message="time limit", x=None, integrality=None, dual=lp.dual / 2)
+    cert = optimality_certificate(stopped, SQUARE)
+    assert cert["point"] is None and cert["objective"] is None and not cert["optimal"]
+    check = verify_optimality_certificate(json.loads(json.dumps(cert)))
+    assert check.ok and check.objective is None and len(check.checked) == 1
+    assert check.lower_bound < Fraction(17) and check.lower_bound == Fraction(cert["lower_bound"])
+    tampered = dict(cert, lower_bound=str(Fraction(cert["lower_bound"]) + 1))
+    assert not verify_optimality_certificate(tampered).ok

@@ -767,6 +767,10 @@ def _run_solve(args) -> int:
 
             written.append(write_optimality_certificate(certificate, out / "certificate.json"))
         print("wrote " + ", ".join(str(p) for p in written))
+    elif args.out and certificate is not None:
+        from tumcheck.optimality import write_optimality_certificate
+
+        print(f"wrote {write_optimality_certificate(certificate, Path(args.out) / 'certificate.json')}")
     return 0 if result.status == "optimal" else 1
 
 
@@ -790,7 +794,11 @@ def _certify_solution(args, space, result):
     """The optimality certificate of an optimal answer (its claim printed), or ``None`` without one."""
     from tumcheck.optimality import describe, optimality_certificate
 
-    if result.status != "optimal" or result.dual is None or result.integrality is None:
+    if (
+        result.dual is None
+        or (result.status != "optimal" or result.integrality is None)
+        and (result.status != "time_limit" or args.method == "colgen")
+    ):
         return None
     spec = _solve_spec(args, space)
     if args.method == "colgen":
@@ -800,7 +808,8 @@ def _certify_solution(args, space, result):
     except ValueError as exc:  # e.g. a fractional point whose vertex was not proved: nothing more is claimed
         print(f"not certified: {exc}")
         return None
-    print("certified: " + describe(certificate) + ("" if args.out else " (--out writes the certificate)"))
+    label = "certified" if certificate["point"] is not None else "proven bound"
+    print(f"{label}: " + describe(certificate) + ("" if args.out else " (--out writes the certificate)"))
     return certificate
 
 

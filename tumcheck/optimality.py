@@ -321,7 +321,8 @@ def optimality_certificate(
     scale_bits: int = DEFAULT_SCALE_BITS,
     tolerance: float = OPTIMALITY_TOLERANCE,
 ) -> dict:
-    """The optimality certificate of an optimal LP or ILP result with a dual (see the module docstring).
+    """The optimality certificate of an optimal LP or ILP result with a dual (see the module docstring); of a
+    result stopped by its time limit with a dual, a certificate of the lower bound alone (``point`` null).
 
     ``spec`` rebuilds the model: ``shape``, ``max_edge_sq``, ``boundary``,
     ``conormal``, ``energy`` (``area_weight``), ``drop_flat_folds``,
@@ -334,20 +335,21 @@ def optimality_certificate(
     """
     from tumcheck import __version__
 
-    if result.status != "optimal" or result.x is None or result.dual is None:
+    bound_only = result.status == "time_limit" and result.dual is not None
+    if not bound_only and (result.status != "optimal" or result.x is None or result.dual is None):
         raise ValueError(f"nothing to certify: status {result.status}, point and dual required")
     model = result.model
     report = result.integrality
-    x = _exact_point(result)
+    x = None if bound_only else _exact_point(result)
     k, scale = dyadic_dual(result.dual, model, scale_bits)
     bound, negative = lagrangian_lower_bound(model, k, scale)
     outside_negative, extra = 0, None
     if _restricted(spec):
         extra, outside_negative = _outside(spec, k, scale, model)
         bound += extra
-    objective = _objective(model, x)
-    gap = objective - bound
-    integral = bool(report is not None and report.integral)
+    objective = None if x is None else _objective(model, x)
+    gap = None if x is None else objective - bound
+    integral = bool(x is not None and report is not None and report.integral)
     problem = "ILP (8)" if result.mip is not None else "LP relaxation (9)"
     certificate = {
         "kind": OPTIMALITY_KIND,
@@ -361,17 +363,21 @@ def optimality_certificate(
         "problem": problem,
         "method": result.method,
         "instance": _instance(model, spec),
-        "point": {"support": {str(j): str(v) for j, v in sorted(x.items())}, "integral": integral},
+        # Stopped by a time limit: no point, and the bound of the solver's dual at that moment.
+        "point": None
+        if x is None
+        else {"support": {str(j): str(v) for j, v in sorted(x.items())}, "integral": integral},
         "dual": _dual_record(model, k, scale),
-        "objective": str(objective),
-        "objective_float": float(objective),
+        "objective": None if x is None else str(objective),
+        "objective_float": None if x is None else float(objective),
         "lower_bound": str(bound),
         "lower_bound_float": float(bound),
-        "gap": str(gap),
-        "gap_float": float(gap),
+        "gap": None if x is None else str(gap),
+        "gap_float": None if x is None else float(gap),
         "negative_reduced_costs": negative + outside_negative,
         "tolerance": tolerance,
-        "optimal": bool(gap <= tolerance * max(1.0, abs(float(objective)))),
+        "optimal": x is not None and bool(gap <= tolerance * max(1.0, abs(float(objective)))),
+        "stopped": result.message if bound_only else None,
         "solver_note": (
             "ILP optimality beyond this bound is HiGHS's branch and cut in floating point (not certified)"
             if result.mip is not None and not integral_lp(result)
@@ -435,10 +441,12 @@ def check_optimality_certificate(
             reasons.extend(instance_mismatches(model, instance, instance["cost_sha256"]))
         if reasons:
             return OptimalityCheck(False, reasons)
-    x = {int(j): Fraction(v) for j, v in certificate["point"]["support"].items() if Fraction(v) != 0}
-    reasons.extend(point_reasons(model, x))
-    integral = all(v.denominator == 1 for v in x.values())
-    if certificate["point"]["integral"] and not integral:
+    point = certificate["point"]
+    x = None if point is None else {int(j): Fraction(v) for j, v in point["support"].items() if Fraction(v) != 0}
+    if x is not None:
+        reasons.extend(point_reasons(model, x))
+    integral = x is not None and all(v.denominator == 1 for v in x.values())
+    if x is not None and point["integral"] and not integral:
         reasons.append("the point is recorded integral but has a fractional entry")
     dual = certificate["dual"]
     scale = int(dual["scale_bits"])
@@ -451,20 +459,22 @@ def check_optimality_certificate(
     bound, _ = lagrangian_lower_bound(model, k, scale)
     if _restricted(spec):
         bound += _outside(spec, k, scale)[0] if outside is None else outside
-    objective = _objective(model, x)
-    gap = objective - bound
+    objective = None if x is None else _objective(model, x)
+    gap = None if x is None else objective - bound
     for name, value in (("objective", objective), ("lower_bound", bound), ("gap", gap)):
-        if Fraction(certificate[name]) != value:
-            reasons.append(f"the recorded {name} {certificate[name]} differs from the recomputed {value}")
-    optimal = gap <= certificate["tolerance"] * max(1.0, abs(float(objective)))
+        recorded = certificate[name]
+        if (None if recorded is None else Fraction(recorded)) != value:
+            reasons.append(f"the recorded {name} {recorded} differs from the recomputed {value}")
+    optimal = x is not None and gap <= certificate["tolerance"] * max(1.0, abs(float(objective)))
     if certificate["optimal"] and not optimal:
         reasons.append(f"recorded optimal, but c.x - L = {float(gap):.3g} exceeds the tolerance")
     checked = [
-        "the point: A x = r and bounds in integers" + ("" if integral else ", vertex by exact rank"),
         f"the dual's Lagrangian bound, exactly (y on the grid 2^-{scale}, A^T y in integers)"
-        + (", with every quadrangle outside the restricted model priced exactly" if _restricted(spec) else ""),
-        "cost.x and the gap in rationals",
+        + (", with every quadrangle outside the restricted model priced exactly" if _restricted(spec) else "")
     ]
+    if x is not None:
+        checked.insert(0, "the point: A x = r and bounds in integers" + ("" if integral else ", vertex by exact rank"))
+        checked.append("cost.x and the gap in rationals")
     return OptimalityCheck(not reasons, reasons, objective, bound, gap, integral, bool(optimal), checked)
 
 
@@ -505,6 +515,12 @@ def write_optimality_certificate(certificate: dict, path: str | Path) -> Path:
 def describe(certificate: dict[str, Any]) -> str:
     """One line: what the certificate proves (its recorded numbers; :func:`check_optimality_certificate`
     confirms them)."""
+    if certificate["point"] is None:
+        return (
+            f"{certificate['problem']}: no point of the relaxation costs less than "
+            f"{certificate['lower_bound_float']:.12g} (exact bound of the solver's dual when it stopped: "
+            f"{certificate['stopped']})"
+        )
     what = "an integral point" if certificate["point"]["integral"] else "a vertex"
     line = (
         f"{certificate['problem']}: {what} of cost {certificate['objective_float']:.12g}; no point of the relaxation "

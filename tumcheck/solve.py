@@ -911,8 +911,11 @@ def _result(model, highs, status, message, method, timings, tol, keep_basis, int
     result = SolveResult(
         status, message, objective, x, triangles, quadrangles, report, timings, method, model, iterations, mip, basis
     )
-    if status == "optimal" and not integer and int(info.dual_solution_status) == 2:
-        result.dual = np.asarray(highs.getSolution().row_dual, dtype=np.float64)
+    # Any row vector bounds the LP from below (tumcheck.optimality); at a time limit the dual simplex's duals
+    # are the best proven bound so far.
+    if status in ("optimal", "time_limit") and not integer and int(info.dual_solution_status) >= 1:
+        dual = np.asarray(highs.getSolution().row_dual, dtype=np.float64)
+        result.dual = dual if dual.shape == (model.n_rows,) and np.all(np.isfinite(dual)) else None
     if status == "infeasible":
         result.infeasibility = _explain_infeasible(model, highs, integer)
         result.message = result.infeasibility
