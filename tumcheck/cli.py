@@ -927,9 +927,39 @@ def _run_reproduce_fig5(args) -> int:
 _REPRODUCE_TARGETS.append(_add_reproduce_fig5)
 
 
+# ------------------------------------------------------- reproduce highdef
+def _add_reproduce_highdef(targets) -> None:
+    p = targets.add_parser(
+        "highdef", help="the hemisphere problem: proven, certified ILP optima beside the smooth hemisphere (2π)"
+    )
+    p.add_argument(
+        "--out", required=True, help="output folder (highdef.md, highdef.json, hemisphere.png, certificates/)"
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=_run_reproduce_highdef)
+
+
+def _run_reproduce_highdef(args) -> int:
+    from tumcheck.highdef import reproduce_highdef
+
+    summary = reproduce_highdef(args.out, progress=not args.no_progress)
+    for r in summary["rows"]:
+        value = "-" if r["ilp"] is None else f"{r['ilp']:.10g}"
+        ratio = "" if r["ratio"] is None else f" = {r['ratio']:.3f} x 2π"
+        print(
+            f"{r['boundary']} in {tuple(r['shape'])}, max_edge_sq {r['max_edge_sq']}: ILP {value}{ratio}, "
+            f"{'proven' if r['proven'] else 'NOT proven'} ({r['source']})"
+        )
+    print(f"wrote {summary['markdown']}")
+    return 0 if all(r["proven"] for r in summary["rows"]) else 1
+
+
+_REPRODUCE_TARGETS.append(_add_reproduce_highdef)
+
+
 # ---------------------------------------------------------- reproduce all
 def _add_reproduce_all(targets) -> None:
-    p = targets.add_parser("all", help="Theorem 1, the phase table and Fig. 5 into one HTML report")
+    p = targets.add_parser("all", help="Theorem 1, the phase table, Fig. 5 and the hemisphere into one HTML report")
     p.add_argument("--out", required=True, help="report folder (index.html, one sub-folder per part)")
     p.add_argument("--full", action="store_true", help="also the exhaustive minimality proofs and the larger hunt")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

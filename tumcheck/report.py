@@ -193,7 +193,8 @@ def _markdown_section(md_path: Path, root: Path, anchor: str) -> Section:
 
 
 def reproduce_all(out_dir: str | Path, *, full: bool = False, progress: bool = True) -> dict:
-    """Run the Theorem 1 reproduction, the phase table and the Fig. 5 series into ``out_dir``.
+    """Run the Theorem 1 reproduction, the phase table, the Fig. 5 series and the hemisphere experiment
+    (:mod:`tumcheck.highdef`) into ``out_dir``.
 
     Writes ``out_dir/index.html`` (with links to every certificate, each
     re-checked by the independent verifier before it is linked) and returns a
@@ -206,6 +207,7 @@ def reproduce_all(out_dir: str | Path, *, full: bool = False, progress: bool = T
     from tqdm import tqdm
 
     from tumcheck.fig5 import reproduce_fig5
+    from tumcheck.highdef import reproduce_highdef
     from tumcheck.phase import reproduce_phase_table
     from tumcheck.theorem1 import reproduce_theorem1
     from tumcheck.verify import verify
@@ -217,6 +219,7 @@ def reproduce_all(out_dir: str | Path, *, full: bool = False, progress: bool = T
         ("theorem1", lambda d: reproduce_theorem1(d, confirm=full, progress=progress)),
         ("phase-table", lambda d: reproduce_phase_table(d, progress=progress)),
         ("fig5", lambda d: reproduce_fig5(d, hunt="default" if full else "small", certify=1, progress=progress)),
+        ("highdef", lambda d: reproduce_highdef(d, progress=progress)),
     ]
     summary: dict = {"out": str(root), "seconds": {}}
     sections = []
@@ -226,7 +229,7 @@ def reproduce_all(out_dir: str | Path, *, full: bool = False, progress: bool = T
         start = time.perf_counter()
         summary[name] = run(root / name)
         summary["seconds"][name] = round(time.perf_counter() - start, 2)
-    md_files = {"theorem1": "theorem1.md", "phase-table": "phase-table.md", "fig5": "fig5.md"}
+    md_files = {"theorem1": "theorem1.md", "phase-table": "phase-table.md", "fig5": "fig5.md", "highdef": "highdef.md"}
     for name, _ in steps:
         sections.append(_markdown_section(root / name / md_files[name], root, anchor=name))
     checked = []
