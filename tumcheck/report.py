@@ -247,8 +247,8 @@ def reproduce_all(out_dir: str | Path, *, full: bool = False, progress: bool = T
                 f"{len(checked)} certificates, each re-checked just now by tumcheck.verify.verify, the checker behind "
                 "`tumcheck verify FILE.json`: non-TU certificates with the matrix rebuilt from its provenance and "
                 "the determinant and sums recomputed with sympy; fractional LP optima with the exact rational vertex, "
-                "its exact rank and the exact dual; optimal solutions of the Fig. 5 series with the point checked "
-                "in integers and the exact Lagrangian bound of the solver's dual."
+                "its exact rank and the exact dual; optimal solutions (the Fig. 5 series, the hemisphere) with the "
+                "point checked in integers and the exact Lagrangian bound of the solver's dual."
             ],
             links=checked,
             anchor="certificates",
