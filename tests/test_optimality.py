@@ -214,3 +214,12 @@ def test_a_run_stopped_by_its_time_limit_certifies_the_bound_of_its_dual(square)
     assert check.lower_bound < Fraction(17) and check.lower_bound == Fraction(cert["lower_bound"])
     tampered = dict(cert, lower_bound=str(Fraction(cert["lower_bound"]) + 1))
     assert not verify_optimality_certificate(tampered).ok
+
+
+def test_a_b_formulation_optimum_is_certified_under_its_own_name(tmp_path, capsys):
+    out = tmp_path / "b"
+    argv = ["solve", "--shape", "2", "2", "1", "--max-edge-sq", "3", "--boundary", "rect:2x2", "--conormal", "up"]
+    assert main([*argv, "--formulation", "B", "--energy", "area", "--out", str(out)]) == 0
+    assert "certified: LP relaxation of B x = r: an integral point of cost 12" in capsys.readouterr().out
+    check = verify_optimality_certificate(out / "certificate.json")
+    assert check.ok and check.optimal and check.objective == 12

@@ -350,7 +350,10 @@ def optimality_certificate(
     objective = None if x is None else _objective(model, x)
     gap = None if x is None else objective - bound
     integral = bool(x is not None and report is not None and report.integral)
-    problem = "ILP (8)" if result.mip is not None else "LP relaxation (9)"
+    if model.formulation == "D":
+        problem = "ILP (8)" if result.mip is not None else "LP relaxation (9)"
+    else:  # Section 2.2's B x = r
+        problem = "ILP of B x = r" if result.mip is not None else "LP relaxation of B x = r"
     certificate = {
         "kind": OPTIMALITY_KIND,
         "version": __version__,
