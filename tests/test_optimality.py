@@ -223,3 +223,27 @@ def test_a_b_formulation_optimum_is_certified_under_its_own_name(tmp_path, capsy
     assert "certified: LP relaxation of B x = r: an integral point of cost 12" in capsys.readouterr().out
     check = verify_optimality_certificate(out / "certificate.json")
     assert check.ok and check.optimal and check.objective == 12
+
+
+def test_column_generation_stopped_early_certifies_its_best_masters_bound():
+    """Stopped after each round in turn, column generation's extended duals bound the LP, exactly and tightly."""
+    from tumcheck.colgen import solve_colgen
+
+    space = TriangleSpace((4, 4, 2), 5)
+    boundary = parse_boundary(space, "rect:4x4", "up")
+    optimum = solve_colgen(space, boundary)
+    assert optimum.status == "optimal" and optimum.details["rounds"] >= 3
+    bounds = []
+    for rounds in range(1, optimum.details["rounds"]):
+        stopped = solve_colgen(space, boundary, max_rounds=rounds)
+        assert stopped.status == "iteration_limit" and stopped.x is None and stopped.dual is not None
+        spec = dict(SQUARE, shape=[4, 4, 2], boundary="rect:4x4", energy="willmore", method="colgen")
+        spec["quadrangle_ids"] = stopped.details["quadrangle_ids"].tolist()
+        cert = optimality_certificate(stopped, spec)
+        check = verify_optimality_certificate(json.loads(json.dumps(cert)))
+        assert check.ok and cert["point"] is None and "outside the restricted model" in check.checked[0]
+        # The bound is the best master's optimum (a relaxation of (9)), up to the solver's tolerances.
+        assert float(check.lower_bound) == pytest.approx(stopped.details["lower_bound"], abs=1e-8)
+        assert check.lower_bound <= Fraction(optimum.objective) + Fraction(1, 10**9)
+        bounds.append(check.lower_bound)
+    assert bounds == sorted(bounds) and bounds[-1] < Fraction(optimum.objective) - 1

@@ -792,11 +792,11 @@ def _solve_spec(args, space) -> dict:
 
 def _certify_solution(args, space, result):
     """The optimality certificate of an optimal answer (its claim printed), or ``None`` without one."""
-    from tumcheck.optimality import describe, optimality_certificate
+    from tumcheck.optimality import STOPPED, describe, optimality_certificate
 
     optimal = result.status == "optimal" and result.integrality is not None
-    if result.dual is None or not (optimal or result.status == "time_limit"):
-        return None  # (column generation stopped by its time limit carries no dual)
+    if result.dual is None or not (optimal or result.status in STOPPED):
+        return None  # (a run stopped before its first solve carries no dual)
     spec = _solve_spec(args, space)
     if args.method == "colgen":
         spec.update(method="colgen", quadrangle_ids=np.asarray(result.details["quadrangle_ids"]).tolist())

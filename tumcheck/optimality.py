@@ -251,6 +251,9 @@ def _instance(model: Model, spec: dict) -> dict:
     }
 
 
+#: Statuses of a run stopped early, whose dual (when it has one) is certified as a lower bound alone.
+STOPPED = ("time_limit", "iteration_limit")
+
 #: How a certificate's dual fills the rows it does not list.
 DUAL_DEFAULTS = ("zero", "third of the triangle's cost")
 
@@ -322,7 +325,8 @@ def optimality_certificate(
     tolerance: float = OPTIMALITY_TOLERANCE,
 ) -> dict:
     """The optimality certificate of an optimal LP or ILP result with a dual (see the module docstring); of a
-    result stopped by its time limit with a dual, a certificate of the lower bound alone (``point`` null).
+    result stopped early (a time or round limit, :data:`STOPPED`) with a dual, a certificate of the lower
+    bound alone (``point`` null).
 
     ``spec`` rebuilds the model: ``shape``, ``max_edge_sq``, ``boundary``,
     ``conormal``, ``energy`` (``area_weight``), ``drop_flat_folds``,
@@ -335,7 +339,7 @@ def optimality_certificate(
     """
     from tumcheck import __version__
 
-    bound_only = result.status == "time_limit" and result.dual is not None
+    bound_only = result.status in STOPPED and result.dual is not None
     if not bound_only and (result.status != "optimal" or result.x is None or result.dual is None):
         raise ValueError(f"nothing to certify: status {result.status}, point and dual required")
     model = result.model
@@ -366,7 +370,8 @@ def optimality_certificate(
         "problem": problem,
         "method": result.method,
         "instance": _instance(model, spec),
-        # Stopped by a time limit: no point, and the bound of the solver's dual at that moment.
+        # Stopped early: no point, and the bound of the solver's dual at that moment (column generation: its best
+        # master's).
         "point": None
         if x is None
         else {"support": {str(j): str(v) for j, v in sorted(x.items())}, "integral": integral},

@@ -92,7 +92,7 @@ __all__ = [
     "show_solver_log",
 ]
 
-Status = Literal["optimal", "infeasible", "time_limit", "unbounded", "error"]
+Status = Literal["optimal", "infeasible", "time_limit", "iteration_limit", "unbounded", "error"]
 DEFAULT_TOLERANCE = 1e-6
 
 # Basis status codes, as in HiGHS's HighsBasisStatus.
@@ -668,10 +668,10 @@ class SolveResult:
     """The answer of an LP or ILP solve, in the manner of ``scipy.optimize.OptimizeResult``.
 
     ``status`` is ``"optimal"``, ``"infeasible"``, ``"time_limit"``,
-    ``"unbounded"`` or ``"error"`` (failures are reported here, not raised);
-    ``x`` is in the model's column order; ``triangles`` are the oriented
-    triangle ids with ``x > tol``, ``quadrangles`` the indices into the model's
-    quadrangles with ``x > tol``; ``integrality`` is the exact check;
+    ``"iteration_limit"`` (column generation's ``max_rounds``), ``"unbounded"`` or
+    ``"error"`` (failures are reported here, not raised); ``x`` is in the model's
+    column order; ``triangles`` are the oriented triangle ids with ``x > tol``,
+    ``quadrangles`` the indices into the model's quadrangles with ``x > tol``; ``integrality`` is the exact check;
     ``timings`` in seconds; ``mip`` holds gap, dual bound and node count of an
     ILP solve; ``basis`` (on request) the HiGHS basis status codes; ``dual``
     the LP relaxation's row duals ``y`` (reduced costs ``c - A^T y``; on an ILP

@@ -58,7 +58,7 @@ def solve_colgen(
     final_pricing: Literal["exact", "full", "bound"] = "exact",
     flat_depth: int = 6,
     partners_per_leak: int = 2,
-    max_rounds: int = 100_000,
+    max_rounds: int | None = None,
     extension: Literal["area", "zero"] = "area",
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
     fans: EdgeFans | None = None,
@@ -82,6 +82,12 @@ def solve_colgen(
     master solve: ``master_objective``, a lower bound of (9) while every cost
     is ``>= 0``; ``region_triangles``, ``generated_quadrangles``, ``leaks``
     and the cumulative ``simplex_iterations``).
+
+    ``max_rounds`` (default: no limit) stops the loop with status
+    ``"iteration_limit"``.  A run stopped by it or by ``time_limit`` after at
+    least one master solve carries in ``dual`` the duals of its best master,
+    extended outside the region: their Lagrangian bound of (9), computed
+    exactly, is the certificate's (:func:`tumcheck.optimality.optimality_certificate`).
 
     ``flat_depth`` and ``partners_per_leak`` set how far the region grows at a
     leak (module docstring).  They change the path, never the optimum or its
@@ -127,8 +133,11 @@ def solve_colgen(
     status, message, rounds, final, pricing_rounds = "error", "", 0, None, 0
     solve_time = grow_time = price_time = 0.0
     history: list[dict[str, Any]] = []
+    # Only a run that can stop early keeps a dual for its bound (a copy of the master's duals per better round).
+    keep_bound = time_limit is not None or max_rounds is not None
+    best_bound: tuple[float, np.ndarray | None] = (-np.inf, None)
     try:
-        while rounds < max_rounds:
+        while max_rounds is None or rounds < max_rounds:
             left = remaining()
             if left is not None and left <= 0:
                 status, message = "time_limit", f"time limit of {time_limit:g} s reached in round {rounds}"
@@ -148,13 +157,17 @@ def solve_colgen(
                     message = f"time limit of {time_limit:g} s reached in round {rounds}"
                 break
             x_master = master.primal()
+            objective = float(master.highs.getInfo().objective_function_value)
+            if keep_bound and objective > best_bound[0]:
+                # The best round's duals: whatever stops the loop later, they give a Lagrangian bound of (9).
+                best_bound = (objective, master.duals().copy())
             t0 = time.perf_counter()
             used = master.used_frontier(x_master, pricing_tolerance)
             price_time += time.perf_counter() - t0
             history.append(
                 {
                     "round": rounds,
-                    "master_objective": float(master.highs.getInfo().objective_function_value),
+                    "master_objective": objective,
                     "region_triangles": int(master.in_region.sum()),
                     "generated_quadrangles": int(master.generated),
                     "leaks": int(len(used)),
@@ -202,7 +215,7 @@ def solve_colgen(
             status = "optimal"
             break
         else:
-            status, message = "error", f"no convergence in {max_rounds} rounds"
+            status, message = "iteration_limit", f"no convergence in {max_rounds} rounds"
     finally:
         if bar is not None:
             bar.close()
@@ -255,8 +268,16 @@ def solve_colgen(
     nonnegative = costs.lower_bound >= 0 and bool(np.all(costs.triangle >= 0))
     proven = [h["master_objective"] for h in history] if nonnegative else []
     details["lower_bound"] = max(proven) if proven else None
-    if status == "time_limit" and proven:
-        result.message += f"; proven lower bound of the LP relaxation (9): {details['lower_bound']:.10g}"
+    if status in ("time_limit", "iteration_limit") and best_bound[1] is not None:
+        # The master is a relaxation of (9), so its optimum bounds (9) from below; its duals, extended, say so in a
+        # form a certificate re-checks exactly (tumcheck.optimality).
+        result.dual = master.full_duals(best_bound[1])
+        details["bound_round_objective"] = best_bound[0]
+    if status in ("time_limit", "iteration_limit") and proven:
+        result.message += (
+            f"; lower bound of the LP relaxation (9), the best master's optimum in floating point: "
+            f"{details['lower_bound']:.10g}"
+        )
     if status == "optimal":
         # The last round's primal point and full duals: the master has not changed since.
         x = np.zeros(model.n_cols)

@@ -295,7 +295,10 @@ class RelaxedMaster:
         return rows[x[cols[rows]] > tolerance]
 
     def full_duals(self, y: np.ndarray) -> np.ndarray:
-        """The master's duals ``y`` on the region's flags, the extension on every other flag."""
+        """The master's duals ``y`` on the region's flags, the extension on every other flag.
+
+        ``y`` may come from an earlier round (rows are only appended): the rows added since take the extension.
+        """
         full = np.repeat(self.extension, 3)
-        full[self.row_flag.view] = y
+        full[self.row_flag.view[: len(y)]] = y
         return full
