@@ -15,6 +15,7 @@ from tumcheck.cli import main
 from tumcheck.lattice import TriangleSpace
 from tumcheck.optimality import (
     check_optimality_certificate,
+    describe,
     lagrangian_lower_bound,
     optimality_certificate,
     verify_optimality_certificate,
@@ -247,3 +248,20 @@ def test_column_generation_stopped_early_certifies_its_best_masters_bound():
         assert check.lower_bound <= Fraction(optimum.objective) + Fraction(1, 10**9)
         bounds.append(check.lower_bound)
     assert bounds == sorted(bounds) and bounds[-1] < Fraction(optimum.objective) - 1
+
+
+def test_a_stopped_dual_far_from_feasible_is_raised_by_coordinate_ascent(square):
+    """A noisy dual (many negative reduced costs) bounds little; polished, it bounds more, and still soundly."""
+    from dataclasses import replace
+
+    lp, _ = square
+    noisy = lp.dual + np.random.default_rng(1).normal(0, 0.01, lp.dual.size)
+    stopped = replace(lp, status="time_limit", message="time limit", x=None, integrality=None, dual=noisy)
+    cert = optimality_certificate(stopped, SQUARE)
+    polish = cert["polish"]
+    solver_bound, bound = Fraction(polish["solver_bound"]), Fraction(cert["lower_bound"])
+    assert polish["rows_moved"] > 0 and solver_bound < bound <= Fraction(17)
+    assert bound > Fraction(15) > Fraction(4) > solver_bound  # 3.41 raised to 15.96
+    check = verify_optimality_certificate(json.loads(json.dumps(cert)))
+    assert check.ok and check.lower_bound == bound
+    assert "raised from 3.4" in describe(cert) and "coordinate ascent" in describe(cert)

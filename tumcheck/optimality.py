@@ -33,6 +33,12 @@ one and at most ``tolerance * max(1, |c.x*|)``.  ``delta`` is of the order of
 the solver's tolerances (its dual is feasible only to about 1e-7, and the grid
 moves it by ``2^-K``).
 
+A run stopped early (a time limit) has no point, and its dual can be far from
+feasible for the original costs (a simplex stopped while its costs are still
+shifted): :func:`polish_dual` first raises ``L`` by exact coordinate ascent,
+and the certificate records the solver's own bound beside the raised one.
+The checker is the same: it recomputes ``L`` of the recorded dual.
+
 A column generation answer lives on a restricted model (every triangle, the
 generated quadrangles): its certificate adds the exact sum of the negative
 reduced costs of the quadrangles outside it
@@ -88,6 +94,7 @@ __all__ = [
     "OptimalityCheck",
     "dyadic_dual",
     "lagrangian_lower_bound",
+    "polish_dual",
     "point_reasons",
     "optimality_certificate",
     "check_optimality_certificate",
@@ -185,6 +192,88 @@ def lagrangian_lower_bound(model: Model, k: np.ndarray, scale: int) -> tuple[Fra
         d = Fraction(float(model.cost[j])) - Fraction(int(priced[j]), 1 << scale)
         total += min(d * int(lower[j]), d * int(upper[j]))
     return total, int((floored < 0).sum())
+
+
+def polish_dual(model: Model, k: np.ndarray, scale: int, max_steps: int = 1_000_000) -> tuple[np.ndarray, int]:
+    """``(k', moved)``: the dual ``y = k 2^-scale`` raised by exact coordinate ascent on ``L``; ``moved`` rows.
+
+    ``L(y)`` is concave and piecewise linear in each ``y_i`` alone (its
+    breakpoints are where a reduced cost of row ``i``'s columns crosses 0).
+    While some column has a negative reduced cost, a row ``i`` it meets is
+    moved to the maximizer of ``L`` along ``y_i``: the slope there is
+    ``r_i - sum_j a_ij u_j`` over the columns with ``d_j < 0`` and ``a_ij l_j``
+    over the others, and the step ends at the first breakpoint where it turns
+    nonpositive.  Rows whose columns change sign are queued again; every move
+    raises ``L`` (the reduced costs are those of the costs floored to the grid,
+    so the moves stay on it), and the loop stops when no queued row can rise
+    or after ``max_steps`` rows.  It repairs a dual that is infeasible for the
+    original costs, such as a simplex's stopped by a time limit while its costs
+    were still shifted (Luenberger and Ye, *Linear and Nonlinear
+    Programming*, 2008, Sec. 8.9: coordinate ascent).  It applies to
+    matrices with entries in {-1, 0, 1}; others are returned unchanged.
+
+    >>> from tumcheck.faces import PlainMatrix
+    >>> from tumcheck.solve import model_from_matrix
+    >>> import scipy.sparse as sp
+    >>> m = model_from_matrix(PlainMatrix(sp.csc_array(np.array([[1, 1]]))), [1], [0.5, 0.75])
+    >>> lagrangian_lower_bound(m, np.array([24]), 4)[0]  # y = 3/2: both reduced costs negative
+    Fraction(-1, 4)
+    >>> k, moved = polish_dual(m, np.array([24]), 4)  # down to y = 3/4, where L is the optimum 1/2
+    >>> k.tolist(), moved, lagrangian_lower_bound(m, k, 4)[0]
+    ([12], 1, Fraction(1, 2))
+    """
+    A = model.matrix.matrix
+    k = np.array(k, dtype=np.int64)
+    if A.nnz and int(abs(A.data).max()) != 1:
+        return k, 0
+    csr, csc = A.tocsr(), A.tocsc()
+    d = np.floor(np.ldexp(model.cost, scale)).astype(np.int64) - (A.T @ k).astype(np.int64)
+    lower, upper = model.lower.astype(np.int64), model.upper.astype(np.int64)
+    rhs = np.asarray(model.rhs, dtype=np.int64)
+
+    def rows_of(cols: np.ndarray) -> np.ndarray:
+        return np.unique(np.concatenate([csc.indices[csc.indptr[j] : csc.indptr[j + 1]] for j in cols.tolist()]))
+
+    negative = np.flatnonzero(d < 0)
+    queue = rows_of(negative).tolist() if negative.size else []
+    queued = np.zeros(model.n_rows, dtype=bool)
+    queued[queue] = True
+    steps = moved = 0
+    while queue and steps < max_steps:
+        i = queue.pop()
+        queued[i] = False
+        steps += 1
+        cols = csr.indices[csr.indptr[i] : csr.indptr[i + 1]]
+        a = csr.data[csr.indptr[i] : csr.indptr[i + 1]].astype(np.int64)
+        dj = d[cols]
+        breaks = dj * a  # y_i moves by breaks_j when column j's reduced cost reaches 0 (a = +-1)
+        step = 0
+        for direction in (1, -1):
+            # The slope of L along direction * y_i just past 0 (d_j = 0 counts on the side it moves to).
+            below = (dj < 0) | ((dj == 0) & (a * direction > 0))
+            slope = direction * rhs[i] - direction * int(np.sum(a * np.where(below, upper[cols], lower[cols])))
+            if slope <= 0:
+                continue
+            ahead = (direction * breaks > 0) | ((breaks == 0) & ~below)
+            order = np.argsort(direction * breaks[ahead], kind="stable")
+            points = breaks[ahead][order]
+            if not points.size:
+                break  # L rises without end along y_i: the LP is infeasible; leave y_i as it is
+            falling = slope - np.cumsum((upper[cols] - lower[cols])[ahead][order])
+            stop = np.flatnonzero(falling <= 0)
+            step = int(points[stop[0]] if stop.size else points[-1])
+            break
+        if step:
+            moved += 1
+            k[i] += step
+            d[cols] -= a * step
+            fresh = cols[d[cols] < 0]
+            if fresh.size:
+                for r in rows_of(fresh).tolist():
+                    if not queued[r]:
+                        queued[r] = True
+                        queue.append(r)
+    return k, moved
 
 
 def _support(x: dict[int, Fraction], n_cols: int) -> tuple[np.ndarray, int] | str:
@@ -347,6 +436,19 @@ def optimality_certificate(
     x = None if bound_only else _exact_point(result)
     k, scale = dyadic_dual(result.dual, model, scale_bits)
     bound, negative = lagrangian_lower_bound(model, k, scale)
+    polish = None
+    if bound_only and not _restricted(spec) and negative:
+        # A dual stopped mid-run can be far from feasible for the original costs: repair it (the bound only rises;
+        # a restricted model's outside quadrangles are left to the solver's dual as it is).
+        polished, moved = polish_dual(model, k, scale)
+        try:
+            better, fewer = lagrangian_lower_bound(model, polished, scale)
+        except InputError:
+            better = None
+        adopted = better is not None and better > bound
+        polish = {"rows_moved": moved if adopted else 0, "solver_bound": str(bound), "solver_bound_float": float(bound)}
+        if adopted:
+            k, bound, negative = polished, better, fewer
     outside_negative, extra = 0, None
     if _restricted(spec):
         extra, outside_negative = _outside(spec, k, scale, model)
@@ -386,6 +488,8 @@ def optimality_certificate(
         "tolerance": tolerance,
         "optimal": x is not None and bool(gap <= tolerance * max(1.0, abs(float(objective)))),
         "stopped": result.message if bound_only else None,
+        # The solver's own dual's bound, and how many rows the coordinate ascent moved (polish_dual).
+        "polish": polish,
         "solver_note": (
             "ILP optimality beyond this bound is HiGHS's branch and cut in floating point (not certified)"
             if result.mip is not None and not integral_lp(result)
@@ -523,11 +627,17 @@ def write_optimality_certificate(certificate: dict, path: str | Path) -> Path:
 def describe(certificate: dict[str, Any]) -> str:
     """One line: what the certificate proves (its recorded numbers; :func:`check_optimality_certificate`
     confirms them)."""
+    polish = certificate.get("polish")
     if certificate["point"] is None:
         return (
             f"{certificate['problem']}: no point of the relaxation costs less than "
-            f"{certificate['lower_bound_float']:.12g} (exact bound of the solver's dual when it stopped: "
-            f"{certificate['stopped']})"
+            f"{certificate['lower_bound_float']:.12g} (exact bound of the solver's dual when it stopped"
+            + (
+                f", raised from {polish['solver_bound_float']:.12g} by coordinate ascent on {polish['rows_moved']} rows"
+                if polish and polish["rows_moved"]
+                else ""
+            )
+            + f": {certificate['stopped']})"
         )
     what = "an integral point" if certificate["point"]["integral"] else "a vertex"
     line = (
