@@ -144,7 +144,7 @@ def dyadic_dual(y: np.ndarray, model: Model, scale_bits: int = DEFAULT_SCALE_BIT
     y = np.asarray(y, dtype=np.float64)
     if y.shape != (model.n_rows,) or not np.all(np.isfinite(y)):
         raise InputError(f"the dual has shape {y.shape} or a non-finite entry; the model has {model.n_rows} rows")
-    column_weight = int(abs(model.matrix.matrix).sum(axis=0).max(initial=1))
+    column_weight = model.max_column_weight
     largest = max(float(np.abs(model.cost).max(initial=0.0)), float(np.abs(y).max(initial=0.0)) * column_weight)
     scale = min(scale_bits, 60 - _bits(largest) - _bits(column_weight + 1))
     if scale < 0:
@@ -169,7 +169,7 @@ def lagrangian_lower_bound(model: Model, k: np.ndarray, scale: int) -> tuple[Fra
     if not np.all(np.isfinite(model.cost)):
         raise InputError("a cost is not finite")
     A = model.matrix.matrix
-    column_weight = int(abs(A).sum(axis=0).max(initial=1))
+    column_weight = model.max_column_weight
     scaled_cost = np.ldexp(model.cost, scale)
     if (
         np.abs(scaled_cost).max(initial=0) >= _INT64_SAFE

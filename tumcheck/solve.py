@@ -59,6 +59,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -140,6 +141,11 @@ class Model:
     @property
     def n_triangle_columns(self) -> int:
         return self.space.n_oriented
+
+    @cached_property
+    def max_column_weight(self) -> int:
+        """The largest ``sum_i |a_ij|`` over the columns: it bounds ``|A^T k|`` by ``max |k|`` times it."""
+        return int(abs(self.matrix.matrix).sum(axis=0).max(initial=1))
 
     @property
     def lower(self) -> np.ndarray:
