@@ -621,7 +621,11 @@ def _add_solve(sub) -> None:
         "--ilp", action="store_true", help="also solve the ILP (8): an integral LP optimum solves it, else HiGHS MIP"
     )
     p.add_argument(
-        "--method", choices=["highs", "colgen"], default="highs", help="the full model in HiGHS, or column generation"
+        "--method",
+        choices=["highs", "colgen", "symmetric"],
+        default="highs",
+        help="the full model in HiGHS; column generation; or the full model solved on the orbits of its lattice "
+        "symmetries, then on its optimal face (same certificate)",
     )
     p.add_argument(
         "--lp-method", choices=["simplex", "ipm"], default="simplex", help="dual simplex, or IPM + crossover"

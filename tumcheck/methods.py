@@ -3,19 +3,22 @@
 ``"highs"`` builds the full model and hands it to HiGHS
 (:func:`tumcheck.solve.solve`); ``"colgen"`` never builds it and solves by
 row and column generation (:func:`tumcheck.colgen.solve_colgen`, and for the
-ILP :func:`tumcheck.colgen.solve_ilp_colgen`).  Both return a
+ILP :func:`tumcheck.colgen.solve_ilp_colgen`); ``"symmetric"`` builds it and
+solves the LP on the orbits of its lattice symmetries, then on the optimal
+face (:func:`tumcheck.symmetry.solve_symmetric`).  All return a
 :class:`~tumcheck.solve.SolveResult` with the same exact integrality check,
 and, when the LP optimum is fractional and ``gap`` is set, the comparison
 with the ILP as ``result.gap``.  The dependency runs one way:
-this module imports both solvers, :mod:`tumcheck.colgen` imports
-:mod:`tumcheck.solve`, and :mod:`tumcheck.solve` imports neither.
+this module imports the solvers, :mod:`tumcheck.colgen` and
+:mod:`tumcheck.symmetry` import :mod:`tumcheck.solve`, and
+:mod:`tumcheck.solve` imports none of them.
 
 >>> from tumcheck.boundary import rectangle
 >>> from tumcheck.lattice import TriangleSpace
 >>> space = TriangleSpace((2, 2, 1), 3)
 >>> boundary = rectangle(space, 2, 2, conormal="up")
 >>> [round(solve_by_method(space, boundary, method=m).objective, 9) for m in METHODS]
-[18.0, 18.0]
+[18.0, 18.0, 18.0]
 """
 
 from __future__ import annotations
@@ -24,11 +27,11 @@ from typing import Literal
 
 from tumcheck.errors import InputError
 from tumcheck.lattice import TriangleSpace
-from tumcheck.solve import GapReport, SolveResult, solve
+from tumcheck.solve import GapReport, SolveResult, build_model, solve
 
 __all__ = ["METHODS", "solve_by_method"]
 
-METHODS = ("highs", "colgen")
+METHODS = ("highs", "colgen", "symmetric")
 
 
 def solve_by_method(
@@ -36,7 +39,7 @@ def solve_by_method(
     boundary,
     energy: str = "willmore",
     *,
-    method: Literal["highs", "colgen"] = "highs",
+    method: Literal["highs", "colgen", "symmetric"] = "highs",
     ilp: bool = False,
     formulation: Literal["D", "B"] = "D",
     drop_flat_folds: bool = False,
@@ -60,10 +63,26 @@ def solve_by_method(
     """
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}: expected one of {', '.join(repr(m) for m in METHODS)}")
+    if method != "colgen" and colgen_options:
+        option = next(iter(colgen_options))
+        raise InputError(f"{option} steers column generation: use it with method 'colgen'")
+    if method == "symmetric":
+        return _solve_symmetric(
+            space,
+            boundary,
+            energy,
+            ilp=ilp,
+            formulation=formulation,
+            drop_flat_folds=drop_flat_folds,
+            lp_method=lp_method,
+            time_limit=time_limit,
+            gap=gap,
+            max_memory=max_memory,
+            progress=progress,
+            verbose=verbose,
+            keep_basis=keep_basis,
+        )
     if method == "highs":
-        if colgen_options:
-            option = next(iter(colgen_options))
-            raise InputError(f"{option} steers column generation: use it with method 'colgen'")
         return solve(
             space,
             boundary,
@@ -104,3 +123,32 @@ def solve_by_method(
         return integer
     lp.gap = integer.gap
     return lp
+
+
+def _solve_symmetric(
+    space,
+    boundary,
+    energy,
+    *,
+    ilp,
+    formulation,
+    drop_flat_folds,
+    lp_method,
+    time_limit,
+    gap,
+    max_memory,
+    progress,
+    verbose,
+    keep_basis,
+) -> SolveResult:
+    """``method="symmetric"``: the full model, solved through its orbit LP (:mod:`tumcheck.symmetry`)."""
+    import time
+
+    from tumcheck.symmetry import solve_symmetric
+
+    if formulation != "D" or lp_method != "simplex" or keep_basis:
+        raise InputError("method 'symmetric' solves the D formulation (eqs. 8-10) with the dual simplex, no basis")
+    start = time.perf_counter()
+    model = build_model(space, boundary, energy, formulation, drop_flat_folds, max_memory=max_memory, progress=progress)
+    left = None if time_limit is None else time_limit - (time.perf_counter() - start)
+    return solve_symmetric(model, ilp=ilp, gap=gap, time_limit=left, progress=progress, verbose=verbose)
