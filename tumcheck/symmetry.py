@@ -354,7 +354,28 @@ def _run(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label, progres
     solution = highs.getSolution()
     x = np.asarray(solution.col_value) if int(info.primal_solution_status) == 2 else None
     y = np.asarray(solution.row_dual) if int(info.dual_solution_status) >= 1 else None
-    return status, message, float(info.objective_function_value), x, y, int(info.simplex_iteration_count)
+    return status, message, float(info.objective_function_value), x, y, int(info.simplex_iteration_count), highs
+
+
+def _infeasibility(model: Model, group: Symmetries, reduced: OrbitModel, highs) -> str:
+    """The reason, with the orbit LP's dual ray spread over the orbits and checked on the full model (Farkas)."""
+    from tumcheck.solve import _farkas_check
+
+    reason = (
+        f"no surface in the dictionary spans boundary {model.name or '(unnamed)'} with the prescribed conormal "
+        "triangles: the LP relaxation is infeasible (its orbit LP is, reported by HiGHS)"
+    )
+    try:
+        _, has_ray, ray = highs.getDualRay()
+    except Exception:  # older highspy without the numpy overload
+        has_ray, ray = False, np.zeros(0)
+    if has_ray and len(ray) == group.n_row_orbits:
+        spread = (np.asarray(ray, dtype=np.float64) / reduced.row_sizes)[group.row_orbit]
+        if _farkas_check(model, spread):
+            return (
+                reason + ", so the ILP is too (Farkas certificate from its dual ray verified exactly on the full model)"
+            )
+    return reason + ", so the ILP is too"
 
 
 def solve_symmetric(
@@ -398,7 +419,7 @@ def solve_symmetric(
     empty = np.zeros(0, dtype=np.int64)
     method = f"HiGHS dual simplex on the orbit LP of {group.order} lattice symmetries, then on its optimal face"
     t0 = time.perf_counter()
-    status, message, objective, z, y_orbit, iterations = _run(
+    status, message, objective, z, y_orbit, iterations, highs = _run(
         reduced.matrix,
         reduced.rhs,
         reduced.cost,
@@ -418,6 +439,9 @@ def solve_symmetric(
     if status != "optimal":
         if status == "time_limit":
             result.message = f"time limit of {time_limit:g} s reached in the orbit LP"
+        if status == "infeasible":
+            result.dual = None
+            result.infeasibility = result.message = _infeasibility(model, group, reduced, highs)
         return result
     # The optimal face: the columns of (near) zero reduced cost under the symmetric dual.
     A = sp.csc_array(model.matrix.matrix)
@@ -426,7 +450,7 @@ def solve_symmetric(
     details["face_columns"] = int(face.size)
     t0 = time.perf_counter()
     sub = sp.csc_array(A[:, face], dtype=np.float64)
-    status, message, face_objective, x_face, _, face_iterations = _run(
+    status, message, face_objective, x_face, _, face_iterations, _ = _run(
         sub,
         model.rhs.astype(np.float64),
         model.cost[face],
