@@ -240,14 +240,15 @@ def _invariance_failure(model: Model, coo: sp.coo_array, row_map: np.ndarray, co
     return ""
 
 
-def model_symmetries(model: Model) -> Symmetries:
+def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
     """The lattice symmetries under which ``model`` (formulation D) is exactly invariant, and their orbits.
 
     Each candidate of :func:`lattice_maps` (a reflection composed with the
     reversal of orientations) is turned into a row permutation (flags) and a
     column permutation (triangles, and quadrangles by their two flags), then
     checked: every entry of ``A`` maps onto an equal entry, and ``r``, the
-    fixed columns, the bounds and the float64 costs are invariant.
+    fixed columns, the bounds and the float64 costs are invariant.  ``progress``
+    shows a bar over the candidates.
     """
     if model.formulation != "D":
         raise InputError("symmetry reduction is implemented for the D formulation (eqs. 8-10)")
@@ -258,7 +259,12 @@ def model_symmetries(model: Model) -> Symmetries:
     sorted_keys = identity_keys[order]
     names, row_maps, column_maps, rejected = [], [], [], {}
     coo = A.tocoo()
-    for name, point_map in lattice_maps(space).items():
+    candidates = lattice_maps(space).items()
+    if progress:
+        from tqdm import tqdm
+
+        candidates = tqdm(candidates, desc="lattice symmetries", unit="map", total=len(candidates))
+    for name, point_map in candidates:
         reverse = name.startswith("mirror")
         triangle_map = _triangle_map(space, point_map, reverse)
         if (triangle_map < 0).any():
@@ -407,7 +413,7 @@ def solve_symmetric(
         return None if time_limit is None else time_limit - (time.perf_counter() - start)
 
     timings: dict[str, float] = dict(model.timings)
-    group = model_symmetries(model) if group is None else group
+    group = model_symmetries(model, progress) if group is None else group
     reduced = orbit_model(model, group)
     timings["symmetries"] = time.perf_counter() - start
     details = {
