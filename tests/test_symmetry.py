@@ -113,3 +113,18 @@ def test_cli_symmetric_method_writes_the_ordinary_certificate(tmp_path, capsys):
     assert capsys.readouterr().out.startswith("OK: ILP (8)")
     assert main([*argv, "--method", "symmetric", "--formulation", "B"]) == 2
     assert "method 'symmetric' solves the D formulation" in capsys.readouterr().err
+
+
+def test_reflections_compose_with_the_reversal_of_orientations():
+    """Inward conormals around a square: a group of order 4 with two mirrors (the diagonals), and the same LP."""
+    model = _model((2, 2, 1), 5, "rect:2x2", "inward")
+    group = model_symmetries(model)
+    assert group.names == ["rotate 180", "mirror x=y", "mirror x=-y"] and group.order == 4
+    assert set(group.rejected) == {"rotate 90", "rotate 270", "mirror x", "mirror y"}
+    result = solve_symmetric(model, gap=False, group=group)
+    assert result.objective == pytest.approx(solve_lp(model).objective, rel=1e-9)
+    assert verify_optimality_certificate(
+        optimality_certificate(
+            result, {"shape": [2, 2, 1], "max_edge_sq": 5, "boundary": "rect:2x2", "conormal": "inward"}
+        )
+    ).ok

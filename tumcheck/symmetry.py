@@ -173,7 +173,8 @@ def _column_keys(A: sp.csc_array, row_map: np.ndarray, n_rows: int) -> np.ndarra
 class Symmetries:
     """The symmetries of a model that passed the exact check, and the orbits of the group they generate.
 
-    ``row_maps`` / ``column_maps``: one permutation per symmetry (``names``);
+    ``names``: the symmetries found; ``row_maps`` / ``column_maps``: the
+    permutations of those that were checked (the others compose them);
     ``row_orbit`` / ``column_orbit``: orbit index of each row and column;
     ``rejected``: the candidates that failed, with the first reason.
     """
@@ -240,6 +241,21 @@ def _invariance_failure(model: Model, coo: sp.coo_array, row_map: np.ndarray, co
     return ""
 
 
+def _closure(maps: list[tuple[np.ndarray, bool]]) -> list[tuple[np.ndarray, bool]]:
+    """Every composition of the given point maps (with their orientation flags): the group they generate."""
+    group = list(maps)
+    grew = True
+    while grew:
+        grew = False
+        for p, r in list(group):
+            for q, t in list(group):
+                composed = (p[q], r != t)
+                if not any(composed[1] == u and np.array_equal(composed[0], v) for v, u in group):
+                    group.append(composed)
+                    grew = True
+    return group
+
+
 def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
     """The lattice symmetries under which ``model`` (formulation D) is exactly invariant, and their orbits.
 
@@ -247,8 +263,10 @@ def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
     reversal of orientations) is turned into a row permutation (flags) and a
     column permutation (triangles, and quadrangles by their two flags), then
     checked: every entry of ``A`` maps onto an equal entry, and ``r``, the
-    fixed columns, the bounds and the float64 costs are invariant.  ``progress``
-    shows a bar over the candidates.
+    fixed columns, the bounds and the float64 costs are invariant.  A candidate
+    that composes symmetries already found is one, and is listed without a
+    check (the orbits come from the checked ones).  ``progress`` shows a bar
+    over the candidates.
     """
     if model.formulation != "D":
         raise InputError("symmetry reduction is implemented for the D formulation (eqs. 8-10)")
@@ -264,13 +282,24 @@ def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
         from tqdm import tqdm
 
         candidates = tqdm(candidates, desc="lattice symmetries", unit="map", total=len(candidates))
+    accepted: list[tuple[np.ndarray, bool]] = []  # the group found so far: (point map, reverses orientation)
     for name, point_map in candidates:
         reverse = name.startswith("mirror")
+        if any(reverse == r and np.array_equal(point_map, p) for p, r in accepted):
+            names.append(name)  # a composition of symmetries already checked is one: no check, no new orbits
+            continue
         triangle_map = _triangle_map(space, point_map, reverse)
         if (triangle_map < 0).any():
             rejected[name] = "a triangle's image is not in the dictionary"
             continue
         row_map = _flag_map(space, point_map, triangle_map)
+        # The cheap tests first: the right-hand side and the fixed triangles need no column map.
+        if not np.array_equal(model.rhs[row_map], model.rhs):
+            rejected[name] = "the right-hand side is not invariant"
+            continue
+        if not np.array_equal(np.sort(triangle_map[model.fixed]), np.sort(model.fixed)):
+            rejected[name] = "the fixed columns are not invariant"
+            continue
         keys = _column_keys(A, row_map, model.n_rows)
         position = np.minimum(np.searchsorted(sorted_keys, keys), len(keys) - 1)
         if not np.array_equal(sorted_keys[position], keys):
@@ -284,6 +313,7 @@ def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
         names.append(name)
         row_maps.append(row_map)
         column_maps.append(column_map)
+        accepted = _closure(accepted + [(point_map, reverse)])
     return Symmetries(
         names,
         row_maps,
