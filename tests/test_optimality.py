@@ -187,19 +187,27 @@ def test_a_spec_that_does_not_rebuild_the_result_is_refused():
 SHIPPED = sorted((Path(__file__).resolve().parent.parent / "proofs").glob("optimal-*.json"))
 
 
+# What each shipped certificate proves (README, "The Willmore ILP at high definition").
+SHIPPED_OPTIMA = {
+    "optimal-hemisphere-r3-k9.json": (9_868_208, 40.6210628235),  # HiGHS's LP on the full model
+    "optimal-hemisphere-r5-k5.json": (6_704_108, 77.7831872045),  # the orbit LP, then its face (--method symmetric)
+}
+
+
 def test_the_shipped_optimality_certificates_are_there():
-    assert [p.name for p in SHIPPED] == ["optimal-hemisphere-r3-k9.json"]
+    assert [p.name for p in SHIPPED] == sorted(SHIPPED_OPTIMA)
 
 
 @pytest.mark.heavy
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_a_shipped_optimality_certificate_is_verified(path):
-    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns): the ILP optimum 40.6210628235 (README)."""
+    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns) and of radius 5 at 5 (6.7 M): ILP optima."""
     check = verify(path)
     assert check.ok and check.kind == "optimality certificate", check.reasons
     cert = json.loads(path.read_text())
     assert cert["problem"] == "ILP (8)" and cert["point"]["integral"] and cert["optimal"]
-    assert cert["instance"]["n_cols"] == 9_868_208 and round(cert["objective_float"], 10) == 40.6210628235
+    columns, value = SHIPPED_OPTIMA[path.name]
+    assert cert["instance"]["n_cols"] == columns and round(cert["objective_float"], 10) == value
 
 
 def test_a_run_stopped_by_its_time_limit_certifies_the_bound_of_its_dual(square):
