@@ -128,3 +128,43 @@ def test_reflections_compose_with_the_reversal_of_orientations():
             result, {"shape": [2, 2, 1], "max_edge_sq": 5, "boundary": "rect:2x2", "conormal": "inward"}
         )
     ).ok
+
+
+def test_the_memory_estimate_falls_with_the_groups_order_and_is_checked_again_once_the_group_is_known():
+    from tumcheck.errors import InputError
+    from tumcheck.methods import solve_by_method
+    from tumcheck.solve import estimate_memory
+    from tumcheck.symmetry import estimate_symmetric_memory, largest_group_order
+
+    space = TriangleSpace((4, 4, 2), 5)
+    sizes = [estimate_symmetric_memory(space, order).gigabytes for order in (1, 2, 4, 8)]
+    assert sizes == sorted(sizes, reverse=True) and largest_group_order(space) == 8
+    assert estimate_symmetric_memory(space).gigabytes == sizes[-1]
+    assert sizes[0] > estimate_memory(space).gigabytes > sizes[-1]  # order 1 is the full LP, kept beside its model
+    boundary = parse_boundary(space, "circle:2", "up")  # 4 rotations: the mirrors are rejected
+    between = (sizes[2] + sizes[3]) / 2
+    with pytest.raises(InputError, match=r"refusing to build: estimated .* about 0\.\d\d GB, above the limit"):
+        solve_by_method(space, boundary, method="symmetric", max_memory=between)
+    assert solve_by_method(space, boundary, method="symmetric", max_memory=sizes[2] * 1.01).objective == 38.0
+
+
+def test_branch_and_cut_on_the_full_model_is_refused_when_it_does_not_fit():
+    from tumcheck.errors import InputError
+    from tumcheck.solve import estimate_memory
+    from tumcheck.symmetry import estimate_symmetric_memory
+
+    model = _model((3, 3, 3), 5, "rect:1x1+1+1@1", "outward", "willmore+area", area_weight=0.1)
+    fits = estimate_symmetric_memory(model.space, order=1).gigabytes
+    assert fits < estimate_memory(model.space, ilp=True).gigabytes
+    assert solve_symmetric(model, gap=False, max_memory=fits).status == "optimal"  # the LP alone fits
+    with pytest.raises(InputError, match="refusing to build"):
+        solve_symmetric(model, ilp=True, max_memory=fits)
+
+
+def test_cli_symmetric_method_refuses_a_space_too_large_with_its_estimate(capsys):
+    argv = ["solve", "--shape", "10", "10", "5", "--max-edge-sq", "13", "--boundary", "circle:5", "--conormal", "up"]
+    assert main([*argv, "--method", "symmetric", "--max-memory", "24"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and "refusing to build" in lines[0] and "above the limit of 24 GB" in lines[0]

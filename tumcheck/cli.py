@@ -686,6 +686,11 @@ def _run_solve(args) -> int:
     space = TriangleSpace(tuple(args.shape), args.max_edge_sq)
     estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
     max_memory = _memory_limit(args)
+    if args.method == "symmetric":
+        from tumcheck.symmetry import estimate_symmetric_memory
+
+        # The build and the orbit LP; checked again once the group is known.
+        estimate = estimate_symmetric_memory(space)
     if args.method != "colgen":
         check_memory(estimate, max_memory)
     # Read the boundary and check every option before printing anything, so that bad input is one line.
@@ -711,6 +716,8 @@ def _run_solve(args) -> int:
     # Every option is checked: now the plan is printed.
     if args.method == "colgen":
         print(f"{space}: the full model would need {estimate}; column generation builds only its region")
+    elif args.method == "symmetric":
+        print(f"{space}: expected {estimate} with the largest group the box allows")
     else:
         print(f"{space}: expected {estimate}")
     print(boundary)

@@ -56,8 +56,9 @@ def solve_by_method(
 
     ``colgen_options`` (e.g. ``flat_depth``, ``partners_per_leak``) go to
     :func:`tumcheck.colgen.solve_colgen`; they are refused with ``"highs"``.
-    ``max_memory`` bounds the full model's build; column generation builds
-    only its region and ignores it.  ``verbose`` shows HiGHS's log on the full model.
+    ``max_memory`` bounds the full model's build (with ``"symmetric"``, the
+    build and the orbit LP: :func:`tumcheck.symmetry.estimate_symmetric_memory`);
+    column generation builds only its region and ignores it.  ``verbose`` shows HiGHS's log on the full model.
     ``keep_basis`` keeps the full model's optimal basis on the LP result (for
     :func:`tumcheck.faces.explore_face`).
     """
@@ -144,11 +145,17 @@ def _solve_symmetric(
     """``method="symmetric"``: the full model, solved through its orbit LP (:mod:`tumcheck.symmetry`)."""
     import time
 
-    from tumcheck.symmetry import solve_symmetric
+    from tumcheck.solve import check_memory
+    from tumcheck.symmetry import estimate_symmetric_memory, solve_symmetric
 
     if formulation != "D" or lp_method != "simplex" or keep_basis:
         raise InputError("method 'symmetric' solves the D formulation (eqs. 8-10) with the dual simplex, no basis")
+    # The largest group the box allows gives the least memory the method can need; once the group is
+    # known, solve_symmetric checks again with its order.
+    check_memory(estimate_symmetric_memory(space), max_memory)
     start = time.perf_counter()
-    model = build_model(space, boundary, energy, formulation, drop_flat_folds, max_memory=max_memory, progress=progress)
+    model = build_model(space, boundary, energy, formulation, drop_flat_folds, progress=progress)
     left = None if time_limit is None else time_limit - (time.perf_counter() - start)
-    return solve_symmetric(model, ilp=ilp, gap=gap, time_limit=left, progress=progress, verbose=verbose)
+    return solve_symmetric(
+        model, ilp=ilp, gap=gap, time_limit=left, progress=progress, verbose=verbose, max_memory=max_memory
+    )

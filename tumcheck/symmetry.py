@@ -66,9 +66,12 @@ from tumcheck.lattice import SIDE_VERTICES, TriangleSpace
 from tumcheck.solve import (
     DEFAULT_TOLERANCE,
     GapReport,
+    MemoryEstimate,
     Model,
     SolveResult,
     check_integrality,
+    check_memory,
+    estimate_memory,
     integrality_gap,
     new_highs,
     run_interruptibly,
@@ -79,7 +82,9 @@ __all__ = [
     "OrbitModel",
     "SymmetricResult",
     "Symmetries",
+    "estimate_symmetric_memory",
     "lattice_maps",
+    "largest_group_order",
     "model_symmetries",
     "orbit_model",
     "solve_symmetric",
@@ -98,6 +103,53 @@ _SQUARE_MAPS = {
     "mirror x=y": ((0, 1), (1, 0)),
     "mirror x=-y": ((0, -1), (-1, 0)),
 }
+
+
+# Fitted to the peak RSS of `tumcheck solve --method symmetric --ilp --out` and bench_symmetry.py on
+# hemispheres (4 rotations): 0.65 GB at 1.25 M columns, 1.49 GB at 3.26 M, 2.91 GB at 6.70 M,
+# 3.45 GB at 9.87 M, 8.95 GB at 28.8 M, 9.55 GB at 33.1 M; a least-squares fit (0.15 GB + 217 B per
+# column + 2,160 B per row, within 5 %) with 15 % added.  Per column, the full model's part is what
+# stays at any order; HiGHS's part (the rest of solve.estimate_memory's 600 B) shrinks with it.
+_SYMMETRIC_BASE = 150e6
+_SYMMETRIC_MODEL_PER_COLUMN = 133.0
+_SYMMETRIC_LP_PER_COLUMN = 467.0
+_SYMMETRIC_PER_ROW = 2500.0
+
+
+def largest_group_order(space: TriangleSpace) -> int:
+    """The order of the largest group of lattice symmetries a model in ``space`` can have.
+
+    Eight for a square footprint (the dihedral group of the square), four for a
+    rectangle: every symmetry :func:`model_symmetries` finds is one of these.
+
+    >>> largest_group_order(TriangleSpace((4, 4, 2), 5)), largest_group_order(TriangleSpace((4, 2, 2), 5))
+    (8, 4)
+    """
+    nx, ny, _ = space.shape
+    return 8 if nx == ny else 4
+
+
+def estimate_symmetric_memory(space: TriangleSpace, order: int | None = None) -> MemoryEstimate:
+    """Expected peak memory of :func:`solve_symmetric` on a model of ``space`` (formulation D).
+
+    The full model is built and kept (its matrix, costs and the face LP's
+    reduced costs); HiGHS solves the orbit LP, about ``n_cols / order``
+    columns.  ``order`` is the group's; by default the largest the box allows
+    (:func:`largest_group_order`), so that the estimate is the least memory
+    the method can be expected to need (the fit is 15 % above the runs measured).
+    Every count comes from :func:`tumcheck.solve.estimate_memory`, so nothing is built.
+
+    >>> space = TriangleSpace((8, 8, 4), 9)
+    >>> print(estimate_symmetric_memory(space, order=4))
+    1223448 rows x 28807816 columns, nnz 58023448: about 10.40 GB
+    >>> estimate_symmetric_memory(space, order=1).gigabytes > estimate_memory(space).gigabytes
+    True
+    """
+    order = largest_group_order(space) if order is None else max(int(order), 1)
+    full = estimate_memory(space)
+    per_column = _SYMMETRIC_MODEL_PER_COLUMN + _SYMMETRIC_LP_PER_COLUMN / order
+    size = _SYMMETRIC_BASE + per_column * full.n_cols + _SYMMETRIC_PER_ROW * full.n_rows
+    return MemoryEstimate(full.n_rows, full.n_cols, full.nnz, int(size))
 
 
 def lattice_maps(space: TriangleSpace) -> dict[str, np.ndarray]:
@@ -424,6 +476,7 @@ def solve_symmetric(
     verbose: bool = False,
     tol: float = DEFAULT_TOLERANCE,
     group: Symmetries | None = None,
+    max_memory: float | None = None,
 ) -> SolveResult:
     """The LP relaxation of ``model`` through its orbit LP, then its optimal face (module docstring).
 
@@ -436,6 +489,10 @@ def solve_symmetric(
     a fractional one goes on to HiGHS's branch and cut on the full model, as
     :func:`tumcheck.solve.solve` does, which also sets ``gap`` with ``gap``.
     A time limit in the orbit LP returns its symmetric dual (a bound).
+    With ``max_memory`` (GB), once the group is known, the orbit LP is refused
+    (``InputError`` with :func:`estimate_symmetric_memory`'s estimate) when it
+    does not fit, and so is branch and cut on the full model, for ``ilp``, when
+    the optimal vertex is fractional (:func:`tumcheck.solve.estimate_memory`).
     """
     start = time.perf_counter()
 
@@ -444,6 +501,7 @@ def solve_symmetric(
 
     timings: dict[str, float] = dict(model.timings)
     group = model_symmetries(model, progress) if group is None else group
+    check_memory(estimate_symmetric_memory(model.space, group.order), max_memory)
     reduced = orbit_model(model, group)
     timings["symmetries"] = time.perf_counter() - start
     details = {
@@ -536,6 +594,8 @@ def solve_symmetric(
     if remaining() is not None and remaining() <= 0:
         result.message += "; no time left for the ILP"
         return result
+    if ilp:
+        check_memory(estimate_memory(model.space, ilp=True), max_memory)
     report, integer = integrality_gap(model, result, time_limit=remaining(), progress=progress, verbose=verbose)
     integer.dual = result.dual
     target = integer if ilp else result
