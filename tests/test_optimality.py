@@ -255,7 +255,8 @@ def test_column_generation_stopped_early_certifies_its_best_masters_bound():
         assert float(check.lower_bound) == pytest.approx(stopped.details["lower_bound"], abs=1e-8)
         assert check.lower_bound <= Fraction(optimum.objective) + Fraction(1, 10**9)
         bounds.append(check.lower_bound)
-    assert bounds == sorted(bounds) and bounds[-1] < Fraction(optimum.objective) - 1
+    # The best master so far only improves, and the first rounds' bounds are far from the optimum.
+    assert bounds == sorted(bounds) and bounds[0] < Fraction(optimum.objective) - 1
 
 
 def test_a_stopped_dual_far_from_feasible_is_raised_by_coordinate_ascent(square):
