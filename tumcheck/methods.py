@@ -67,24 +67,9 @@ def solve_by_method(
     if method != "colgen" and colgen_options:
         option = next(iter(colgen_options))
         raise InputError(f"{option} steers column generation: use it with method 'colgen'")
-    if method == "symmetric":
-        return _solve_symmetric(
-            space,
-            boundary,
-            energy,
-            ilp=ilp,
-            formulation=formulation,
-            drop_flat_folds=drop_flat_folds,
-            lp_method=lp_method,
-            time_limit=time_limit,
-            gap=gap,
-            max_memory=max_memory,
-            progress=progress,
-            verbose=verbose,
-            keep_basis=keep_basis,
-        )
-    if method == "highs":
-        return solve(
+    if method in ("highs", "symmetric"):
+        full_model = _solve_symmetric if method == "symmetric" else solve
+        return full_model(
             space,
             boundary,
             energy,

@@ -376,7 +376,9 @@ def build_model(
     estimate = estimate_memory(space, formulation)
     check_memory(estimate, max_memory)
     names = ["matrix", "right-hand side", "weights"]
-    stages = _Stages(names, progress, desc=f"build {formulation} ({estimate})")
+    # The bar names the size; the memory estimate is the caller's (a method solves more or less than this model).
+    size = f"{estimate.n_rows} rows x {estimate.n_cols} columns, nnz {estimate.nnz}"
+    stages = _Stages(names, progress, desc=f"build {formulation} ({size})")
     try:
         if formulation == "D":
             matrix = stages.run("matrix", constraint_matrix_d, space, drop_flat_folds=drop_flat_folds)
