@@ -41,6 +41,7 @@ def test_cli_reproduce_highdef(tmp_path, capsys):
     assert main(["reproduce", "highdef", "--out", str(tmp_path), "--no-progress"]) == 0
     printed = capsys.readouterr().out
     assert "circle:3 in (6, 6, 3), max_edge_sq 9: ILP 40.62106282 = 6.465 x 2π, proven (shipped" in printed
+    assert "circle:4 in (8, 8, 4), max_edge_sq 5: ILP 68 = 10.823 x 2π, proven (shipped" in printed
     assert "circle:5 in (10, 10, 5), max_edge_sq 5: ILP 77.7831872 = 12.380 x 2π, proven (shipped" in printed
-    for name in ("optimal-hemisphere-r3-k9.json", "optimal-hemisphere-r5-k5.json"):
+    for name in ("optimal-hemisphere-r3-k9.json", "optimal-hemisphere-r4-k5.json", "optimal-hemisphere-r5-k5.json"):
         assert (tmp_path / "certificates" / name).exists()

@@ -190,6 +190,7 @@ SHIPPED = sorted((Path(__file__).resolve().parent.parent / "proofs").glob("optim
 # What each shipped certificate proves (README, "The Willmore ILP at high definition").
 SHIPPED_OPTIMA = {
     "optimal-hemisphere-r3-k9.json": (9_868_208, 40.6210628235),  # HiGHS's LP on the full model
+    "optimal-hemisphere-r4-k5.json": (3_257_300, 68.0),  # the orbit LP, then its face (--method symmetric)
     "optimal-hemisphere-r5-k5.json": (6_704_108, 77.7831872045),  # the orbit LP, then its face (--method symmetric)
 }
 
@@ -201,7 +202,7 @@ def test_the_shipped_optimality_certificates_are_there():
 @pytest.mark.heavy
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_a_shipped_optimality_certificate_is_verified(path):
-    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns) and of radius 5 at 5 (6.7 M): ILP optima."""
+    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns), of radius 4 and 5 at 5 (3.3 M, 6.7 M): ILP optima."""
     check = verify(path)
     assert check.ok and check.kind == "optimality certificate", check.reasons
     cert = json.loads(path.read_text())
