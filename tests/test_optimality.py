@@ -202,7 +202,7 @@ def test_the_shipped_optimality_certificates_are_there():
 @pytest.mark.heavy
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_a_shipped_optimality_certificate_is_verified(path):
-    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns), of radius 4 and 5 at 5 (3.3 M, 6.7 M): ILP optima."""
+    """The hemisphere of radius 3 at max_edge_sq 9 (9.9 M columns), of radii 4 and 5 at 5 (3.3, 6.7 M): ILP optima."""
     check = verify(path)
     assert check.ok and check.kind == "optimality certificate", check.reasons
     cert = json.loads(path.read_text())

@@ -375,3 +375,20 @@ def test_progress_shows_what_highs_runs(capsys):
     assert f"HiGHS branch and cut, {model.n_cols:,} columns: running" in capsys.readouterr().err
     solve_lp(model)
     assert "running" not in capsys.readouterr().err
+
+
+def test_the_solve_spinner_counts_the_simplex_iterations_highs_reports():
+    from tumcheck.solve import load_model, new_highs, run_interruptibly
+
+    space = TriangleSpace((4, 4, 2), 5)
+    model = build_model(space, parse_boundary(space, "circle:2", "up"))
+    runs = []
+    for label in ("HiGHS dual simplex, test", None, "HiGHS dual simplex, again"):
+        highs = new_highs()
+        load_model(highs, model)
+        highs.setOptionValue("presolve", "off")
+        seen = run_interruptibly(highs, label)
+        runs.append((seen, highs.getInfo().simplex_iteration_count, highs.getInfo().objective_function_value))
+    (seen, total, objective), (none, _, again), (seen_again, _, _) = runs
+    assert none is None and 0 < seen <= total and seen_again == seen  # the callback left no trace on later runs
+    assert objective == pytest.approx(38.0) and again == pytest.approx(38.0)

@@ -767,21 +767,29 @@ def new_highs(output: bool = False, time_limit: float | None = None):
     return highs
 
 
-def run_interruptibly(highs, label: str | None = None) -> None:
+def run_interruptibly(highs, label: str | None = None) -> int | None:
     """``highs.run()``, stopped by Ctrl-C: HiGHS is cancelled at its next check and ``KeyboardInterrupt`` raised.
 
     A plain ``run()`` holds the main thread inside C until HiGHS returns, so a
     SIGINT would wait for the whole solve.  Here HiGHS runs in a thread of
     highspy's with its user-interrupt callback on, while the main thread waits
     in short steps and so receives the interrupt at once.  With a ``label``
-    a spinner on stderr says what runs and for how long (a solve has no
-    known total).
+    a spinner on stderr says what runs, for how long, and how many simplex
+    iterations HiGHS has reported (its interrupt callback, every 100
+    iterations): a solve has no known total.  It returns that last count
+    (``None`` without a label).
     """
     spinner = None
+    seen = {"iterations": 0}
     if label is not None:
         from tqdm import tqdm
 
-        spinner = tqdm(total=None, desc=label, bar_format="{desc}: running, {elapsed} elapsed", leave=False)
+        spinner = tqdm(total=None, desc=label, bar_format="{desc}: running, {elapsed} elapsed{postfix}", leave=False)
+
+        def note(event) -> None:
+            seen["iterations"] = int(event.data_out.simplex_iteration_count)
+
+        highs.cbSimplexInterrupt += note
     highs.HandleUserInterrupt = True
     highs.startSolve()
     try:
@@ -789,6 +797,8 @@ def run_interruptibly(highs, label: str | None = None) -> None:
         while not highs.wait(0.1)[0]:
             steps += 1
             if spinner is not None and steps % 10 == 0:
+                if seen["iterations"]:
+                    spinner.set_postfix_str(f"{seen['iterations']:,} simplex iterations", refresh=False)
                 spinner.refresh()
     except KeyboardInterrupt:
         highs.cancelSolve()
@@ -802,7 +812,9 @@ def run_interruptibly(highs, label: str | None = None) -> None:
     finally:
         highs.HandleUserInterrupt = False
         if spinner is not None:
+            highs.cbSimplexInterrupt -= note
             spinner.close()
+    return seen["iterations"] if label is not None else None
 
 
 def _silently(make):
