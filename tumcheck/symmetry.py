@@ -37,6 +37,13 @@ it is kept only if the model is exactly invariant under it (matrix entries,
 right-hand side, fixed columns, bounds, costs bit for bit):
 :func:`model_symmetries`.
 
+Limits: the full model is built, checked and kept (the face LP prices every
+column of it), so memory grows with the whole dictionary and only HiGHS's
+part shrinks with the group (:func:`estimate_symmetric_memory`).  The orbit
+LP could be built from one representative column per orbit, edge block by
+edge block as :mod:`tumcheck.colgen` generates quadrangles, with the face
+priced in the same streamed way; that is not done here.
+
 >>> from tumcheck.boundary import parse_boundary
 >>> from tumcheck.lattice import TriangleSpace
 >>> from tumcheck.solve import build_model
