@@ -85,7 +85,14 @@ from tumcheck.instances import (
     matrix_digest,
     space_of,
 )
-from tumcheck.solve import Model, SolveResult, available_memory_gb, build_model, check_memory, estimate_memory
+from tumcheck.solve import (
+    Model,
+    SolveResult,
+    available_memory_gb,
+    build_model,
+    check_memory,
+    estimate_check_memory,
+)
 
 __all__ = [
     "OPTIMALITY_KIND",
@@ -594,7 +601,7 @@ def _refuse_if_too_large(spec: dict) -> None:
     """``InputError`` with the estimate when the full model of ``spec`` exceeds the memory available here
     (checked before the boundary is parsed: that alone enumerates the space's triangles)."""
     if not _restricted(spec):
-        check_memory(estimate_memory(space_of(spec), spec.get("formulation", "D")), available_memory_gb())
+        check_memory(estimate_check_memory(space_of(spec), spec.get("formulation", "D")), available_memory_gb())
 
 
 def _rebuild(spec: dict) -> Model:

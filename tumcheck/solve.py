@@ -87,6 +87,7 @@ __all__ = [
     "exact_solve",
     "exact_duals",
     "set_basis",
+    "estimate_check_memory",
     "estimate_memory",
     "check_memory",
     "available_memory_gb",
@@ -275,6 +276,31 @@ def estimate_memory(space: TriangleSpace, formulation: str = "D", *, ilp: bool =
     if ilp:
         size = _BYTES_BASE + _MIP_FACTOR * (size - _BYTES_BASE)
     return MemoryEstimate(n_rows, n_cols, nnz, int(size))
+
+
+# Fitted to the peak RSS of `tumcheck verify` on optimality certificates of full models: 0.55 GB at
+# 3.26 M columns, 1.00 GB at 6.70 M, 1.39 GB at 9.87 M, 3.9 GB at 28.8 M, 4.4 GB at 33.1 M (0.15 GB +
+# 129 B per column, within 4 %); about 16 % added.
+_CHECK_BYTES_PER_COLUMN = 150.0
+_CHECK_BYTES_PER_ROW = 200.0
+
+
+def estimate_check_memory(space: TriangleSpace, formulation: str = "D") -> MemoryEstimate:
+    """Estimate the peak memory of building the model and checking a certificate on it, with no solver.
+
+    What ``tumcheck verify`` needs to re-check an optimality certificate of a
+    full model: the build and exact integer arithmetic on ``A x`` and
+    ``A^T y``, without HiGHS's copy of the model and its factors
+    (:func:`estimate_memory`).
+
+    >>> from tumcheck.lattice import TriangleSpace
+    >>> space = TriangleSpace((10, 10, 5), 9)
+    >>> round(estimate_check_memory(space).gigabytes, 2), round(estimate_memory(space).gigabytes, 2)
+    (10.14, 40.62)
+    """
+    full = estimate_memory(space, formulation)
+    size = _BYTES_BASE + _CHECK_BYTES_PER_COLUMN * full.n_cols + _CHECK_BYTES_PER_ROW * full.n_rows
+    return MemoryEstimate(full.n_rows, full.n_cols, full.nnz, int(size))
 
 
 def available_memory_gb() -> float | None:
