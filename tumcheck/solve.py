@@ -279,7 +279,7 @@ def estimate_memory(space: TriangleSpace, formulation: str = "D", *, ilp: bool =
 
 
 # Fitted to the peak RSS of `tumcheck verify` on optimality certificates of full models: 0.57 GB at
-# 3.26 M columns, 1.00 GB at 6.70 M, 1.39 GB at 9.87 M, 3.9 GB at 28.8 M, 4.4 GB at 33.1 M (0.15 GB +
+# 3.26 M columns, 1.03 GB at 6.70 M, 1.39 GB at 9.87 M, 3.98 GB at 28.8 M, 4.55 GB at 33.1 M (0.15 GB +
 # 129 B per column, within 4 %); about 16 % added.
 _CHECK_BYTES_PER_COLUMN = 150.0
 _CHECK_BYTES_PER_ROW = 200.0

@@ -115,8 +115,9 @@ _SQUARE_MAPS = {
 # Fitted to the peak RSS of `tumcheck solve --method symmetric --ilp --out` and bench_symmetry.py on
 # hemispheres (4 rotations): 0.65 GB at 1.25 M columns, 1.49 GB at 3.26 M, 2.91 GB at 6.70 M,
 # 3.45 GB at 9.87 M, 8.95 GB at 28.8 M, 9.55 GB at 33.1 M; a least-squares fit (0.15 GB + 217 B per
-# column + 2,160 B per row, within 5 %) with 15 % added.  Since then: 9.77 GB at 33.1 M in GB of 1e9
-# bytes (the two figures before it may be 2.4 % low) and 19.0 GB at 63.2 M, estimated 11.0 and 22.3.
+# column + 2,160 B per row, within 5 %) with 15 % added.  The 28.8 M and 33.1 M figures read KiB as kB:
+# measured again in GB of 1e9 bytes they are 9.12 and 9.77 GB, and 63.2 M takes 18.99 GB; the estimate
+# is 12-19 % above all three and the runs at 3.26 M and 6.70 M (1.45 and 2.79 GB).
 # Per column, the full model's part is what stays at any order; HiGHS's part (the rest of
 # solve.estimate_memory's 600 B) shrinks with it.
 _SYMMETRIC_BASE = 150e6
