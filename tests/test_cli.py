@@ -40,6 +40,12 @@ def test_the_default_memory_limit_is_the_memory_available(capsys, monkeypatch):
     assert main(["build", *SMALL, "--max-memory", "inf"]) == 0
 
 
+@pytest.mark.parametrize("limit", ["-1", "0", "nan"])
+def test_a_memory_limit_that_is_not_positive_is_bad_input(capsys, limit):
+    assert main(["build", *SMALL, "--max-memory", limit]) == 2
+    assert "--max-memory" in one_line_error(capsys)
+
+
 def test_a_bad_boundary_is_one_line_before_any_estimate(capsys):
     assert main(["solve", "--shape", "2", "2", "1", "--max-edge-sq", "2", "--boundary", "square:2"]) == 2
     line = one_line_error(capsys)

@@ -71,9 +71,14 @@ def _add_memory_option(p) -> None:
 
 def _memory_limit(args) -> float | None:
     """--max-memory, or the memory available now when it is not given."""
+    from tumcheck.errors import InputError
     from tumcheck.solve import available_memory_gb
 
-    return args.max_memory if args.max_memory is not None else available_memory_gb()
+    if args.max_memory is None:
+        return available_memory_gb()
+    if not args.max_memory > 0:  # also NaN, which no estimate would ever exceed
+        raise InputError(f"--max-memory {args.max_memory:g}: must be a positive number of GB ('inf' for no limit)")
+    return args.max_memory
 
 
 def _run_build(args) -> int:
