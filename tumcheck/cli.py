@@ -689,13 +689,14 @@ def _run_solve(args) -> int:
     from tumcheck.solve import check_memory, estimate_memory
 
     space = TriangleSpace(tuple(args.shape), args.max_edge_sq)
-    estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
-    max_memory = _memory_limit(args)
     if args.method == "symmetric":
         from tumcheck.symmetry import estimate_symmetric_memory
 
         # The build and the orbit LP; checked again once the group is known.
         estimate = estimate_symmetric_memory(space)
+    else:
+        estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
+    max_memory = _memory_limit(args)
     if args.method != "colgen":
         check_memory(estimate, max_memory)
     # Read the boundary and check every option before printing anything, so that bad input is one line.

@@ -239,7 +239,7 @@ def polish_dual(model: Model, k: np.ndarray, scale: int, max_steps: int = 1_000_
     rhs = np.asarray(model.rhs, dtype=np.int64)
 
     def rows_of(cols: np.ndarray) -> np.ndarray:
-        return np.unique(np.concatenate([csc.indices[csc.indptr[j] : csc.indptr[j + 1]] for j in cols.tolist()]))
+        return np.unique(csc[:, cols].indices)
 
     negative = np.flatnonzero(d < 0)
     queue = rows_of(negative).tolist() if negative.size else []
