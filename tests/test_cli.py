@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tumcheck import cli
+import tumcheck.cli.build
 from tumcheck.cli import main
 from tumcheck.lattice import TriangleSpace
 
@@ -73,7 +73,7 @@ def test_ctrl_c_is_one_line_and_status_130(capsys, monkeypatch):
     def interrupted(args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "_run_build", interrupted)
+    monkeypatch.setattr(tumcheck.cli.build, "_run_build", interrupted)  # where the parser looks it up
     assert main(["build", *SMALL]) == 130
     assert capsys.readouterr().err.strip() == "tumcheck build: interrupted"
 

@@ -133,7 +133,8 @@ def test_cli_solve_explore_face(capsys, tmp_path):
 
 
 def test_cli_sweep_hunt_faces_builds_the_face_grid():
-    from tumcheck.cli import _sweep_of, build_parser
+    from tumcheck.cli import build_parser
+    from tumcheck.cli.sweep import _sweep_of
 
     args = build_parser().parse_args(["sweep", "hunt", "--faces", "--out", "unused"])
     sweep = _sweep_of(args)

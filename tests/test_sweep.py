@@ -384,7 +384,8 @@ def test_hunt_sweep_runs_the_fig5_lps_as_a_direct_call_would(tmp_path, client):
 
 
 def test_cli_sweep_hunt_builds_the_hunt_grid(tmp_path):
-    from tumcheck.cli import _sweep_of, build_parser
+    from tumcheck.cli import build_parser
+    from tumcheck.cli.sweep import _sweep_of
     from tumcheck.fig5 import hunt_specs
 
     args = build_parser().parse_args(["sweep", "hunt", "--seeds", "2", "--base-seed", "5", "--out", str(tmp_path)])
