@@ -7,10 +7,11 @@ certificate can carry it: ``shape`` and ``max_edge_sq`` (the
 ``energy`` (``"willmore"``, ``"area"``, ``"willmore+area"``) with
 ``area_weight``, ``drop_flat_folds``, a hunt's seeded ``perturbation``
 (:func:`hunt_cost`) with ``seed`` and ``denominator``, and for column
-generation ``"method": "colgen"`` with the ``quadrangle_ids`` of its
-restricted model.  The Fig. 5 hunts (:mod:`tumcheck.fig5`) and the
-certificates (:mod:`tumcheck.ties`, :mod:`tumcheck.optimality`) rebuild
-their models here; :func:`matrix_digest` pins the matrix a spec gave.
+generation ``"method": "colgen"`` (or the streamed orbit LP's ``"orbits"``,
+:data:`RESTRICTED_METHODS`) with the ``quadrangle_ids`` of its restricted
+model.  The Fig. 5 hunts (:mod:`tumcheck.fig5`) and the certificates
+(:mod:`tumcheck.ties`, :mod:`tumcheck.optimality`) rebuild their models here;
+:func:`matrix_digest` pins the matrix a spec gave.
 
 >>> model, cost = face_model({"shape": [1, 1, 1], "max_edge_sq": 2, "boundary": "rect:1x1", "conormal": "up"})
 >>> model.n_cols, len(cost), len(matrix_digest(model))
@@ -30,6 +31,7 @@ from tumcheck.solve import Model, build_model
 
 __all__ = [
     "DEFAULT_DENOMINATOR",
+    "RESTRICTED_METHODS",
     "hunt_boundary",
     "hunt_cost",
     "space_of",
@@ -43,6 +45,11 @@ __all__ = [
 ]
 
 DEFAULT_DENOMINATOR = 10**6
+
+
+#: Methods whose answers live on a restricted model (every triangle, ``spec["quadrangle_ids"]``): their
+#: certificates price every other quadrangle of the dictionary exactly.
+RESTRICTED_METHODS = ("colgen", "orbits")
 
 
 def hunt_boundary(space: TriangleSpace, boundary: str, conormal: str):
@@ -152,7 +159,7 @@ def face_model(spec: dict) -> tuple[Model, list[Fraction]]:
     rational costs ``N / denominator`` (:func:`hunt_model`).
     """
     kind = (spec.get("perturbation") or {}).get("kind", "none")
-    if spec.get("method") == "colgen" and "quadrangle_ids" in spec:
+    if spec.get("method") in RESTRICTED_METHODS and "quadrangle_ids" in spec:
         model = colgen_restricted_model(spec)[0]
         return model, [Fraction(float(c)) for c in model.cost]
     if kind != "none":

@@ -5,7 +5,9 @@
 row and column generation (:func:`tumcheck.colgen.solve_colgen`, and for the
 ILP :func:`tumcheck.colgen.solve_ilp_colgen`); ``"symmetric"`` builds it and
 solves the LP on the orbits of its lattice symmetries, then on the optimal
-face (:func:`tumcheck.symmetry.solve_symmetric`).  All return a
+face (:func:`tumcheck.symmetry.solve_symmetric`); ``"orbits"`` builds the
+same orbit LP from the lattice, one quadrangle per orbit, and never the full
+model (:func:`tumcheck.orbit_lp.solve_orbit_lp`).  All return a
 :class:`~tumcheck.solve.SolveResult` with the same exact integrality check,
 and, when the LP optimum is fractional and ``gap`` is set, the comparison
 with the ILP as ``result.gap``.  The dependency runs one way:
@@ -18,7 +20,7 @@ this module imports the solvers, :mod:`tumcheck.colgen` and
 >>> space = TriangleSpace((2, 2, 1), 3)
 >>> boundary = rectangle(space, 2, 2, conormal="up")
 >>> [round(solve_by_method(space, boundary, method=m).objective, 9) for m in METHODS]
-[18.0, 18.0, 18.0]
+[18.0, 18.0, 18.0, 18.0]
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from tumcheck.solve import GapReport, SolveResult, build_model, solve
 
 __all__ = ["METHODS", "solve_by_method"]
 
-METHODS = ("highs", "colgen", "symmetric")
+METHODS = ("highs", "colgen", "symmetric", "orbits")
 
 
 def solve_by_method(
@@ -39,7 +41,7 @@ def solve_by_method(
     boundary,
     energy: str = "willmore",
     *,
-    method: Literal["highs", "colgen", "symmetric"] = "highs",
+    method: Literal["highs", "colgen", "symmetric", "orbits"] = "highs",
     ilp: bool = False,
     formulation: Literal["D", "B"] = "D",
     drop_flat_folds: bool = False,
@@ -57,7 +59,8 @@ def solve_by_method(
     ``colgen_options`` (e.g. ``flat_depth``, ``partners_per_leak``) go to
     :func:`tumcheck.colgen.solve_colgen`; they are refused with ``"highs"``.
     ``max_memory`` bounds the full model's build (with ``"symmetric"``, the
-    build and the orbit LP: :func:`tumcheck.symmetry.estimate_symmetric_memory`);
+    build and the orbit LP: :func:`tumcheck.symmetry.estimate_symmetric_memory`;
+    with ``"orbits"``, :func:`tumcheck.orbit_lp.estimate_orbit_memory`);
     column generation builds only its region and ignores it.  ``verbose`` shows HiGHS's log on the full model.
     ``keep_basis`` keeps the full model's optimal basis on the LP result (for
     :func:`tumcheck.faces.explore_face`).
@@ -67,6 +70,21 @@ def solve_by_method(
     if method != "colgen" and colgen_options:
         option = next(iter(colgen_options))
         raise InputError(f"{option} steers column generation: use it with method 'colgen'")
+    if method == "orbits":
+        return _solve_orbits(
+            space,
+            boundary,
+            energy,
+            ilp=ilp,
+            formulation=formulation,
+            drop_flat_folds=drop_flat_folds,
+            lp_method=lp_method,
+            time_limit=time_limit,
+            max_memory=max_memory,
+            progress=progress,
+            verbose=verbose,
+            keep_basis=keep_basis,
+        )
     if method in ("highs", "symmetric"):
         full_model = _solve_symmetric if method == "symmetric" else solve
         return full_model(
@@ -144,3 +162,28 @@ def _solve_symmetric(
     return solve_symmetric(
         model, ilp=ilp, gap=gap, time_limit=left, progress=progress, verbose=verbose, max_memory=max_memory
     )
+
+
+def _solve_orbits(
+    space,
+    boundary,
+    energy,
+    *,
+    ilp,
+    formulation,
+    drop_flat_folds,
+    lp_method,
+    time_limit,
+    max_memory,
+    progress,
+    verbose,
+    keep_basis,
+) -> SolveResult:
+    """``method="orbits"``: the orbit LP built from the lattice (:mod:`tumcheck.orbit_lp`), never the full model."""
+    from tumcheck.orbit_lp import solve_orbit_lp
+
+    if formulation != "D" or lp_method != "simplex" or keep_basis:
+        raise InputError("method 'orbits' solves the D formulation (eqs. 8-10) with the dual simplex, no basis")
+    options = dict(time_limit=time_limit, progress=progress, verbose=verbose, max_memory=max_memory)
+    options["drop_flat_folds"] = drop_flat_folds
+    return solve_orbit_lp(space, boundary, energy, ilp=ilp, **options)

@@ -77,6 +77,7 @@ import numpy as np
 from tumcheck.errors import InputError
 from tumcheck.files import write_text
 from tumcheck.instances import (
+    RESTRICTED_METHODS,
     colgen_restricted_model,
     cost_digest,
     energy_instance,
@@ -381,7 +382,7 @@ def _dual_record(model: Model, k: np.ndarray, scale: int) -> dict:
 
 
 def _restricted(spec: dict) -> bool:
-    return spec.get("method") == "colgen"
+    return spec.get("method") in RESTRICTED_METHODS
 
 
 def _outside(spec: dict, k: np.ndarray, scale: int, model: Model | None = None) -> tuple[Fraction, int]:

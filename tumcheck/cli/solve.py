@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from tumcheck.cli.common import _add_memory_option, _add_space_options, _memory_limit
+from tumcheck.instances import RESTRICTED_METHODS
 
 _AUTO_PROGRESS_COLUMNS = 200_000
 
@@ -55,10 +56,11 @@ def _add_solve(sub) -> None:
     )
     p.add_argument(
         "--method",
-        choices=["highs", "colgen", "symmetric"],
+        choices=["highs", "colgen", "symmetric", "orbits"],
         default="highs",
-        help="the full model in HiGHS; column generation; or the full model solved on the orbits of its lattice "
-        "symmetries, then on its optimal face (same certificate)",
+        help="the full model in HiGHS; column generation; the full model solved on the orbits of its lattice "
+        "symmetries, then on its optimal face (same certificate); or 'orbits': the same orbit LP built from the "
+        "lattice, one quadrangle per orbit, never the full model (certified like column generation)",
     )
     p.add_argument(
         "--lp-method", choices=["simplex", "ipm"], default="simplex", help="dual simplex, or IPM + crossover"
@@ -122,6 +124,10 @@ def _run_solve(args) -> int:
 
         # The build and the orbit LP; checked again once the group is known.
         estimate = estimate_symmetric_memory(space)
+    elif args.method == "orbits":
+        from tumcheck.orbit_lp import estimate_orbit_memory
+
+        estimate = estimate_orbit_memory(space)  # checked again once the group is known
     else:
         estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
     max_memory = _memory_limit(args)
@@ -150,7 +156,7 @@ def _run_solve(args) -> int:
     # Every option is checked: now the plan is printed.
     if args.method == "colgen":
         print(f"{space}: the full model would need {estimate}; column generation builds only its region")
-    elif args.method == "symmetric":
+    elif args.method in ("symmetric", "orbits"):
         print(f"{space}: expected {estimate} with the largest group the box allows")
     else:
         print(f"{space}: expected {estimate}")
@@ -243,8 +249,8 @@ def _certify_solution(args, space, result):
     if result.dual is None or not (optimal or result.status in STOPPED):
         return None  # (a run stopped before its first solve carries no dual)
     spec = _solve_spec(args, space)
-    if args.method == "colgen":
-        spec.update(method="colgen", quadrangle_ids=np.asarray(result.details["quadrangle_ids"]).tolist())
+    if args.method in RESTRICTED_METHODS:
+        spec.update(method=args.method, quadrangle_ids=np.asarray(result.details["quadrangle_ids"]).tolist())
     try:
         certificate = optimality_certificate(result, spec)
     except ValueError as exc:  # e.g. a fractional point whose vertex was not proved: nothing more is claimed

@@ -1,0 +1,107 @@
+"""The orbit LP built from the lattice (tumcheck.orbit_lp): the same orbits and optimum, and a certificate."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import tumcheck.orbit_lp
+from tumcheck.boundary import parse_boundary
+from tumcheck.cli import main
+from tumcheck.colgen.costs import QuadrangleCosts
+from tumcheck.errors import InputError
+from tumcheck.lattice import TriangleSpace
+from tumcheck.orbit_lp import estimate_orbit_memory, solve_orbit_lp
+from tumcheck.solve import build_model, solve_lp
+from tumcheck.symmetry import model_symmetries
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        ((4, 4, 2), 5, "circle:2", "up", "willmore"),  # the rotations
+        ((4, 4, 2), 5, "rect:4x4", "inward", "willmore+area"),  # rotate 180 and the two diagonal mirrors
+        ((4, 2, 2), 5, "rect:4x2", "up", "willmore"),  # a rectangle: rotate 180 alone
+    ],
+    ids=["rotations", "mirrors", "rectangle"],
+)
+def test_the_streamed_orbits_are_the_full_models_and_so_is_the_optimum(case):
+    shape, max_edge_sq, boundary, conormal, energy = case
+    space = TriangleSpace(shape, max_edge_sq)
+    bd = parse_boundary(space, boundary, conormal)
+    model = build_model(space, bd, energy)
+    group = model_symmetries(model)
+    result = solve_orbit_lp(space, bd, energy)
+    details = result.details
+    assert details["symmetries"] == group.names and details["rejected_symmetries"] == group.rejected
+    assert (details["column_orbits"], details["row_orbits"]) == (group.n_column_orbits, group.n_row_orbits)
+    full = solve_lp(model)
+    assert result.status == "optimal" and abs(result.objective - full.objective) <= 1e-9 * max(1, full.objective)
+    assert result.integrality.vertex_proved
+    # The answer lives on the face's restricted model: every triangle and the face's quadrangles.
+    assert result.model.n_cols == space.n_oriented + details["face_quadrangles"] < model.n_cols
+
+
+def test_an_orbit_answer_is_certified_over_the_whole_dictionary_and_a_wrong_dual_is_caught(tmp_path):
+    argv = ["solve", "--shape", "4", "4", "2", "--max-edge-sq", "5", "--boundary", "circle:2", "--conormal", "up"]
+    assert main([*argv, "--method", "orbits", "--ilp", "--out", str(tmp_path)]) == 0
+    path = tmp_path / "certificate.json"
+    certificate = json.loads(path.read_text())
+    assert certificate["optimal"] and certificate["instance"]["spec"]["method"] == "orbits"
+    assert main(["verify", str(path)]) == 0
+    # Lower one listed flag dual by 1: quadrangles on that flag now price negative and the bound falls below
+    # the objective, which the exact pricing (inside the restricted model and outside it) must see.
+    numerators = certificate["dual"]["numerators"]
+    row = next(iter(numerators))
+    numerators[row] = int(numerators[row]) - 2 ** int(certificate["dual"]["scale_bits"])
+    path.write_text(json.dumps(certificate))
+    assert main(["verify", str(path)]) != 0
+
+
+def test_a_cost_that_breaks_a_map_drops_it_and_the_optimum_is_still_the_full_lps(monkeypatch):
+    class Skewed(QuadrangleCosts):
+        """Willmore costs plus 1e-3 on every seventh quadrangle: the rotations no longer keep them."""
+
+        def pair_costs(self, pairs):
+            return super().pair_costs(pairs) + 1e-3 * (pairs.ids % 7 == 0)
+
+        def fan_costs(self, fan):
+            return super().fan_costs(fan) + 1e-3 * (fan.ids % 7 == 0)
+
+    monkeypatch.setattr(tumcheck.orbit_lp, "QuadrangleCosts", Skewed)
+    space = TriangleSpace((4, 4, 2), 5)
+    bd = parse_boundary(space, "circle:2", "up")
+    result = solve_orbit_lp(space, bd)
+    assert result.details["symmetries"] == [] or "rotate 90" not in result.details["symmetries"]
+    assert "a quadrangle's cost is not invariant" in result.details["rejected_symmetries"].values()
+    model = build_model(space, bd)
+    n = space.n_oriented
+    skewed = model.cost.copy()
+    skewed[n:] += 1e-3 * (np.arange(model.n_cols - n) % 7 == 0)
+    full = solve_lp(model.with_cost(skewed))
+    assert result.status == "optimal" and abs(result.objective - full.objective) <= 1e-9 * full.objective
+
+
+def test_an_unspannable_boundary_is_infeasible_with_the_reason():
+    space = TriangleSpace((4, 4, 0), 2)
+    boundary = parse_boundary(space, "rect:2x2+1+1", "outward")
+    result = solve_orbit_lp(space, boundary, drop_flat_folds=True)
+    assert result.status == "infeasible" and result.x is None and result.objective is None
+    assert "no surface in the dictionary spans" in result.message and result.infeasibility == result.message
+    assert solve_orbit_lp(space, boundary).status == "optimal"  # with flat folds it is spannable
+
+
+def test_a_space_too_large_is_refused_up_front_with_its_estimate(capsys):
+    space = TriangleSpace((10, 10, 5), 13)
+    estimate = estimate_orbit_memory(space)
+    assert estimate.gigabytes > 20 > estimate_orbit_memory(TriangleSpace((8, 8, 4), 9)).gigabytes
+    small = TriangleSpace((4, 4, 2), 5)
+    with pytest.raises(InputError, match="GB"):
+        solve_orbit_lp(small, parse_boundary(small, "circle:2", "up"), max_memory=0.01)
+    argv = ["solve", "--shape", "10", "10", "5", "--max-edge-sq", "13", "--boundary", "circle:5", "--conormal", "up"]
+    assert main([*argv, "--method", "orbits", "--max-memory", "4"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "GB" in err[0]
+    assert main([*argv[:-4], "--boundary", "circle:5", "--method", "orbits", "--drop-flat-folds"]) == 2

@@ -1,0 +1,446 @@
+"""The orbit LP of (9) built from the lattice, one representative quadrangle per orbit, never the full model.
+
+:mod:`tumcheck.symmetry` solves the LP relaxation (9) on the orbits of the
+box's lattice symmetries, but builds and keeps the full model first, so its
+memory grows with the whole dictionary.  Here the same orbit LP (Bödi, Herr
+and Joswig, *Math. Program.* 137, 2013, Sec. 2; the notation of
+:mod:`tumcheck.symmetry`) is built as column generation builds its pricing,
+edge block by edge block from the :class:`~tumcheck.lattice.TriangleSpace`
+(:class:`~tumcheck.colgen.fans.EdgeFans`, :class:`~tumcheck.colgen.costs.QuadrangleCosts`):
+
+* **the group** -- each lattice map of the box that keeps the vertical (a
+  reflection composed with the reversal of orientations) is kept when it maps
+  every triangle into the dictionary and keeps the right-hand side, the fixed
+  triangles and the triangle costs bit for bit; the quadrangle costs are
+  compared bit for bit under every kept generator while streaming (a map that
+  fails is dropped and the stream starts again);
+* **the orbits** -- a quadrangle ``q`` (flags ``a``, ``b`` on one edge) maps to
+  the quadrangle on the image flags ``(g a, g b)``; ``q`` represents its orbit
+  when its canonical id is the least of its images, and the orbit has
+  ``|G| / |stab q|`` members (the images equal to ``q``);
+* **the coefficients** -- with ``O`` the orbit of a representative column
+  ``j`` and ``R`` a row orbit, ``a_RO = sum_(j' in O) A[i_R, j'] = (|O| / |R|)
+  sum_(i in R) A[i, j]`` (count the entries of ``A`` on ``R x O`` both ways),
+  so each representative alone gives its column; ``c_O = |O| c_j``.
+
+The orbit LP's dual ``y_R`` spread as ``y_i = y_R / |R|`` is then priced over
+the whole dictionary (:func:`tumcheck.colgen.pricing.price_dictionary`): the
+columns of reduced cost at most :data:`~tumcheck.symmetry.FACE_TOLERANCE` hold
+the optimal face.  The LP on every triangle and the face's quadrangles (the
+other triangles at 0) is a face of ``P`` whose vertices are vertices of
+``P``: its optimal vertex is checked exactly (:func:`tumcheck.solve.check_integrality`)
+on that restricted model (:func:`tumcheck.colgen.certificates.restricted_model`),
+and the symmetric dual proves it optimal for all of (9) as a column
+generation answer is proven: the certificate prices every quadrangle outside
+the restricted model exactly (:mod:`tumcheck.optimality`).  Nothing of the
+reduction is trusted; a map that were no symmetry would only leave a gap that
+the certificate reports.
+
+Memory grows with the orbits, not the dictionary
+(:func:`estimate_orbit_memory`); time with the dictionary, streamed once for
+the orbits and once for the face.
+
+>>> from tumcheck.boundary import parse_boundary
+>>> from tumcheck.lattice import TriangleSpace
+>>> space = TriangleSpace((4, 4, 2), 5)
+>>> result = solve_orbit_lp(space, parse_boundary(space, "circle:2", "up"))
+>>> result.status, round(result.objective, 9), result.integrality.integral
+('optimal', 38.0, True)
+>>> result.details["symmetries"], result.details["column_orbits"]
+(['rotate 90', 'rotate 180', 'rotate 270'], 75583)
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import scipy.sparse as sp
+
+from tumcheck.colgen.certificates import restricted_model
+from tumcheck.colgen.costs import QuadrangleCosts
+from tumcheck.colgen.fans import DEFAULT_BLOCK_PAIRS, EdgeFans, PairBlock
+from tumcheck.colgen.pricing import price_dictionary
+from tumcheck.errors import InputError
+from tumcheck.lattice import TriangleSpace
+from tumcheck.solve import (
+    DEFAULT_TOLERANCE,
+    GapReport,
+    MemoryEstimate,
+    SolveResult,
+    check_integrality,
+    check_memory,
+    estimate_memory,
+)
+from tumcheck.symmetry import (
+    FACE_TOLERANCE,
+    _closure,
+    _flag_map,
+    _orbits,
+    _run,
+    _triangle_map,
+    largest_group_order,
+    lattice_maps,
+)
+
+__all__ = ["OrbitLPResult", "estimate_orbit_memory", "solve_orbit_lp"]
+
+# Per orbit column: the representatives' arrays and the orbit matrix (about 90 B) and HiGHS's share of
+# solve.estimate_memory's 600 B per column; per flag of the whole space: the fans, the flag orbits and the
+# spread dual (about 300 B); per orbit row, HiGHS's 2,500 B of symmetry.py.  The face LP (every triangle,
+# the face's quadrangles) is assumed no larger than the orbit LP.
+_ORBIT_BASE = 150e6
+_ORBIT_PER_COLUMN = 700.0
+_ORBIT_PER_FLAG = 300.0
+_ORBIT_PER_ROW = 2500.0
+
+
+def estimate_orbit_memory(space: TriangleSpace, order: int | None = None) -> MemoryEstimate:
+    """Expected peak memory of :func:`solve_orbit_lp` in ``space``, for a group of ``order`` maps.
+
+    ``order`` defaults to the largest the box allows
+    (:func:`tumcheck.symmetry.largest_group_order`): the least memory the
+    method can be expected to need.  Nothing is built: the counts are
+    :func:`tumcheck.solve.estimate_memory`'s.
+
+    >>> print(estimate_orbit_memory(TriangleSpace((8, 8, 4), 13)))
+    2919288 rows x 108759828 columns, nnz 218492752: about 11.45 GB
+    """
+    order = largest_group_order(space) if order is None else max(int(order), 1)
+    full = estimate_memory(space)
+    size = (
+        _ORBIT_BASE
+        + _ORBIT_PER_COLUMN * full.n_cols / order
+        + _ORBIT_PER_FLAG * full.n_rows
+        + _ORBIT_PER_ROW * full.n_rows / order
+    )
+    return MemoryEstimate(full.n_rows, full.n_cols, full.nnz, int(size))
+
+
+@dataclass
+class OrbitLPResult(SolveResult):
+    """A :class:`~tumcheck.solve.SolveResult` on the face's restricted model, the reduction's numbers in ``details``."""
+
+    details: dict = field(default_factory=dict)
+
+
+@dataclass
+class _Element:
+    """One map of the group: its name, and the oriented triangle and flag permutations."""
+
+    name: str
+    triangle_map: np.ndarray
+    flag_map: np.ndarray
+    checked: bool  # a generator, checked explicitly (the others are its compositions)
+
+
+def _group(space: TriangleSpace, rhs: np.ndarray, fixed: np.ndarray, triangle_cost: np.ndarray, dropped: set[str]):
+    """The lattice maps that keep the instance's triangle data, closed under composition."""
+    elements: list[_Element] = []
+    rejected: dict[str, str] = {}
+    accepted: list[tuple[np.ndarray, bool]] = []
+    fixed_sorted = np.sort(fixed)
+    for name, point_map in lattice_maps(space).items():
+        reverse = name.startswith("mirror")
+        composed = any(reverse == r and np.array_equal(point_map, p) for p, r in accepted)
+        if not composed:
+            if name in dropped:
+                rejected[name] = "a quadrangle's cost is not invariant"
+                continue
+            triangle_map = _triangle_map(space, point_map, reverse)
+            if (triangle_map < 0).any():
+                rejected[name] = "a triangle's image is not in the dictionary"
+                continue
+            flag_map = _flag_map(space, point_map, triangle_map)
+            if not np.array_equal(rhs[flag_map], rhs):
+                rejected[name] = "the right-hand side is not invariant"
+                continue
+            if not np.array_equal(np.sort(triangle_map[fixed]), fixed_sorted):
+                rejected[name] = "the fixed triangles are not invariant"
+                continue
+            if not np.array_equal(triangle_cost[triangle_map], triangle_cost):
+                rejected[name] = "a triangle's cost is not invariant"
+                continue
+            accepted = _closure(accepted + [(point_map, reverse)])
+        else:
+            triangle_map = _triangle_map(space, point_map, reverse)
+            flag_map = _flag_map(space, point_map, triangle_map)
+        elements.append(_Element(name, triangle_map, flag_map, not composed))
+    return elements, rejected
+
+
+def _image_pairs(fans: EdgeFans, block: PairBlock, flag_map: np.ndarray) -> tuple[PairBlock, bool]:
+    """The quadrangles of ``block`` under a flag permutation, and whether every image is a quadrangle."""
+    a, b = flag_map[block.plus_flag], flag_map[block.minus_flag]
+    pos_a, plus_a = fans.flag_positions(a)
+    pos_b, plus_b = fans.flag_positions(b)
+    plus_pos = np.where(plus_a, pos_a, pos_b)
+    minus_pos = np.where(plus_a, pos_b, pos_a)
+    edge = fans.position_edge[plus_pos]
+    valid = bool(np.all(plus_a != plus_b) and np.array_equal(fans.position_edge[minus_pos], edge))
+    plus, minus = fans.plus_triangle[plus_pos], fans.minus_triangle[minus_pos]
+    start, k = fans.start[edge], fans.k[edge]
+    ids = fans.quad_start[edge] + (plus_pos - start) * k + (minus_pos - start)
+    # Built here, not by the fans: they would drop flat folds, and the image of a kept pair is kept anyway.
+    image = PairBlock(
+        edge, plus, minus, 3 * plus + fans.side[plus_pos], 3 * minus + fans.side[minus_pos], ids, block.source
+    )
+    return image, valid
+
+
+@dataclass
+class _Representatives:
+    ids: np.ndarray
+    sizes: np.ndarray
+    plus_flag: np.ndarray
+    minus_flag: np.ndarray
+    cost: np.ndarray
+
+
+def _representatives(fans, costs, elements, block_pairs, bar) -> _Representatives | str:
+    """One quadrangle per orbit, streamed; or the name of a checked map under which a cost is not invariant."""
+    order = len(elements) + 1
+    parts: list[tuple[np.ndarray, ...]] = []
+    for block in fans.blocks(block_pairs):
+        cost = costs.pair_costs(block)
+        least = np.ones(block.size, dtype=bool)
+        stabilizer = np.ones(block.size, dtype=np.int64)
+        for element in elements:
+            image, valid = _image_pairs(fans, block, element.flag_map)
+            if not valid:
+                return element.name
+            if element.checked and not np.array_equal(costs.pair_costs(image), cost):
+                return element.name
+            least &= block.ids <= image.ids
+            stabilizer += image.ids == block.ids
+        keep = np.flatnonzero(least)
+        parts.append(
+            (
+                block.ids[keep],
+                (order // stabilizer[keep]).astype(np.int16),
+                block.plus_flag[keep],
+                block.minus_flag[keep],
+                cost[keep],
+            )
+        )
+        if bar is not None:
+            bar.update(block.size)
+    if not parts:
+        empty = np.zeros(0, dtype=np.int64)
+        return _Representatives(empty, empty.astype(np.int16), empty, empty, np.zeros(0))
+    return _Representatives(*(np.concatenate(column) for column in zip(*parts, strict=True)))
+
+
+def _orbit_matrix(space, elements, reps: _Representatives, rhs, fixed, triangle_cost):
+    """The orbit LP's arrays (module docstring) and the row orbits of the flags."""
+    n_flags = 3 * space.n_oriented
+    row_orbit = _orbits([e.flag_map for e in elements], n_flags)
+    row_sizes = np.bincount(row_orbit)
+    triangle_orbit = _orbits([e.triangle_map for e in elements], space.n_oriented)
+    triangle_sizes = np.bincount(triangle_orbit)
+    triangle_rep = np.unique(triangle_orbit, return_index=True)[1]
+    n_tri_orbits = len(triangle_rep)
+    # Triangle orbit columns: +1 on the representative's three flags; quadrangle orbits: -1 on its two.
+    tri_rows = (3 * triangle_rep[:, None] + np.arange(3)).ravel()
+    tri_cols = np.repeat(np.arange(n_tri_orbits), 3)
+    tri_size = np.repeat(triangle_sizes, 3)
+    quad_rows = np.stack([reps.plus_flag, reps.minus_flag], axis=1).ravel()
+    quad_cols = n_tri_orbits + np.repeat(np.arange(len(reps.ids)), 2)
+    quad_size = np.repeat(reps.sizes.astype(np.int64), 2)
+    rows = row_orbit[np.concatenate([tri_rows, quad_rows])]
+    sizes = np.concatenate([tri_size, quad_size])
+    signs = np.concatenate([np.ones(len(tri_rows)), -np.ones(len(quad_rows))])
+    # |O| / |R| are quotients of divisors of the group's order: powers of two here, exact in float64.
+    values = signs * sizes / row_sizes[rows]
+    n_cols = n_tri_orbits + len(reps.ids)
+    matrix = sp.csc_array((values, (rows, np.concatenate([tri_cols, quad_cols]))), shape=(len(row_sizes), n_cols))
+    matrix.sum_duplicates()
+    representative_row = np.unique(row_orbit, return_index=True)[1]
+    is_fixed = np.zeros(space.n_oriented, dtype=bool)
+    is_fixed[fixed] = True
+    lower = np.concatenate([is_fixed[triangle_rep].astype(np.float64), np.zeros(len(reps.ids))])
+    cost = np.concatenate([triangle_sizes * triangle_cost[triangle_rep], reps.sizes * reps.cost])
+    return matrix, rhs[representative_row].astype(np.float64), cost, lower, np.ones(n_cols), row_orbit, row_sizes
+
+
+def solve_orbit_lp(
+    space: TriangleSpace,
+    boundary,
+    energy: str = "willmore",
+    *,
+    area_weight: float | None = None,
+    drop_flat_folds: bool = False,
+    ilp: bool = False,
+    time_limit: float | None = None,
+    progress: bool = False,
+    verbose: bool = False,
+    tol: float = DEFAULT_TOLERANCE,
+    max_memory: float | None = None,
+    block_pairs: int = DEFAULT_BLOCK_PAIRS,
+) -> OrbitLPResult:
+    """The LP relaxation (9) through its orbit LP built from the lattice, then its optimal face (module docstring).
+
+    Returns a result on the restricted model of the face (every triangle, the
+    face's quadrangles: ``details["quadrangle_ids"]``), with the exact
+    integrality and vertex check there and the symmetric dual over every flag
+    (``dual``), which :func:`tumcheck.optimality.optimality_certificate`
+    certifies with the exact pricing of every other quadrangle.  With ``ilp``
+    an integral vertex is the ILP's optimum (``mip["nodes"]`` 0); a fractional
+    one is returned as the LP's answer (the method does not branch; the message
+    says so).  A time limit returns the orbit LP's symmetric dual (a bound) with
+    status ``"time_limit"``.  ``max_memory`` (GB) refuses, with
+    :func:`estimate_orbit_memory`'s estimate, a space that would not fit.
+    """
+    from tumcheck.boundary import rhs_d
+
+    if boundary.space != space:
+        raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
+    check_memory(estimate_orbit_memory(space), max_memory)
+    start = time.perf_counter()
+
+    def remaining() -> float | None:
+        return None if time_limit is None else time_limit - (time.perf_counter() - start)
+
+    timings: dict[str, float] = {}
+    fans = EdgeFans(space, drop_flat_folds)
+    costs = QuadrangleCosts(fans, energy, area_weight=area_weight)
+    rhs = rhs_d(boundary)
+    fixed = np.asarray(boundary.fixed_triangles, dtype=np.int64)
+    dropped: set[str] = set()
+    while True:
+        elements, rejected = _group(space, rhs, fixed, costs.triangle, dropped)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(
+                total=fans.n_quadrangles,
+                desc=f"orbits of {len(elements) + 1} lattice maps",
+                unit="quadrangle",
+                unit_scale=True,
+            )
+        try:
+            reps = _representatives(fans, costs, elements, block_pairs, bar)
+        finally:
+            if bar is not None:
+                bar.close()
+        if not isinstance(reps, str):
+            break
+        dropped.add(reps)  # that generator is no symmetry of the costs: start again without it
+    order = len(elements) + 1
+    check_memory(estimate_orbit_memory(space, order), max_memory)
+    matrix, orbit_rhs, orbit_cost, lower, upper, row_orbit, row_sizes = _orbit_matrix(
+        space, elements, reps, rhs, fixed, costs.triangle
+    )
+    timings["orbits"] = time.perf_counter() - start
+    names = [e.name for e in elements]
+    details: dict = {
+        "symmetries": names,
+        "rejected_symmetries": rejected,
+        "row_orbits": int(len(row_sizes)),
+        "column_orbits": int(matrix.shape[1]),
+        "dictionary_quadrangles": int(fans.n_quadrangles),
+    }
+    method = (
+        f"HiGHS dual simplex on the orbit LP of {order} lattice symmetries built from the lattice, then on its face"
+    )
+    t0 = time.perf_counter()
+    status, message, objective, _, y_orbit, iterations, _ = _run(
+        matrix,
+        orbit_rhs,
+        orbit_cost,
+        lower,
+        upper,
+        time_limit=remaining(),
+        verbose=verbose,
+        label=f"HiGHS dual simplex, orbit LP of {matrix.shape[1]:,} columns",
+        progress=progress,
+    )
+    timings["orbit_lp"] = time.perf_counter() - t0
+    details.update(orbit_objective=objective, orbit_iterations=iterations)
+    del matrix, reps
+    dual = None if y_orbit is None else (y_orbit / row_sizes)[row_orbit]
+    if status != "optimal":
+        empty = np.zeros(0, dtype=np.int64)
+        model = restricted_model(fans, costs, boundary, empty, boundary.name)
+        if status == "time_limit":
+            message = f"time limit of {time_limit:g} s reached in the orbit LP"
+        elif status == "infeasible":
+            dual = None
+            message = (
+                f"no surface in the dictionary spans boundary {boundary.name!r} with the prescribed conormal "
+                "triangles: the LP relaxation is infeasible (its orbit LP is, reported by HiGHS)"
+            )
+        result = OrbitLPResult(status, message, None, None, empty, empty, None, timings, method, model, iterations)
+        result.dual = dual
+        result.details = {**details, "quadrangle_ids": empty}
+        if status == "infeasible":
+            result.infeasibility = message
+        return result
+    # The optimal face: every column of reduced cost at most FACE_TOLERANCE under the symmetric dual.
+    t0 = time.perf_counter()
+    face = price_dictionary(
+        fans, costs, dual, rhs, fixed, threshold=FACE_TOLERANCE, mode="exact", limit=None, block_pairs=block_pairs
+    )
+    ids = np.sort(face.negative_quadrangles)
+    model = restricted_model(fans, costs, boundary, ids, boundary.name)
+    triangle_reduced = costs.triangle - dual.reshape(-1, 3).sum(axis=1)
+    off_face = np.flatnonzero(triangle_reduced > FACE_TOLERANCE)
+    upper_face = model.upper.copy()
+    upper_face[off_face] = np.minimum(upper_face[off_face], model.lower[off_face])
+    timings["face"] = time.perf_counter() - t0
+    details.update(face_quadrangles=int(ids.size), quadrangle_ids=ids, generated_quadrangles=int(ids.size))
+    t0 = time.perf_counter()
+    status, message, face_objective, x, _, face_iterations, _ = _run(
+        sp.csc_array(model.matrix.matrix, dtype=np.float64),
+        model.rhs.astype(np.float64),
+        model.cost,
+        model.lower,
+        upper_face,
+        time_limit=remaining(),
+        verbose=verbose,
+        label=f"HiGHS dual simplex, optimal face of {ids.size:,} quadrangles",
+        progress=progress,
+    )
+    timings["face_lp"] = time.perf_counter() - t0
+    details.update(face_objective=face_objective, face_iterations=face_iterations)
+    empty = np.zeros(0, dtype=np.int64)
+    result = OrbitLPResult(
+        status, message, None, None, empty, empty, None, timings, method, model, iterations + face_iterations
+    )
+    result.dual = dual
+    result.details = details
+    if status != "optimal":
+        result.message = f"the face LP: {message}"
+        if status == "time_limit":
+            result.message = f"time limit of {time_limit:g} s reached in the face LP"
+        return result
+    t0 = time.perf_counter()
+    # The point is checked on the restricted model itself (its bounds, not the face's).
+    result.x = x
+    result.objective = float(model.cost @ x)
+    result.integrality = check_integrality(model, x, tol=tol)
+    n_tri = model.n_triangle_columns
+    result.triangles = np.flatnonzero(x[:n_tri] > tol)
+    result.quadrangles = np.flatnonzero(x[n_tri:] > tol)
+    timings["check"] = time.perf_counter() - t0
+    timings["total"] = time.perf_counter() - start
+    result.message = (
+        f"optimal: orbit LP {objective:.12g} ({details['column_orbits']} of {space.n_oriented + fans.n_quadrangles} "
+        f"columns, {details['row_orbits']} of {3 * space.n_oriented} rows), face LP {face_objective:.12g} on "
+        f"{ids.size} quadrangles"
+    )
+    if ilp and result.integrality.integral:
+        integer = replace(
+            result,
+            method=f"{method}; LP optimum integral",
+            message="optimal ILP: the LP optimum is integral (exact check), so it solves the ILP; " + result.message,
+            mip={"gap": 0.0, "dual_bound": result.objective, "nodes": 0},
+        )
+        seconds = timings["orbit_lp"] + timings["face_lp"]
+        integer.gap = GapReport(result.objective, result.objective, "optimal", "optimal", seconds, 0.0, 0, 0, True)
+        return integer
+    if ilp:
+        result.message += "; the LP optimum is fractional and this method does not branch: the ILP is not solved"
+    return result
