@@ -193,11 +193,11 @@ def test_ctrl_c_stops_a_running_highs_solve_at_once():
 
 
 def test_verbose_anywhere_switches_the_solver_log(monkeypatch, capsys):
-    import tumcheck.solve
+    import tumcheck.solve.highs  # new_highs reads the switch there
 
-    monkeypatch.setattr(tumcheck.solve, "_SOLVER_LOG", False)
+    monkeypatch.setattr(tumcheck.solve.highs, "_SOLVER_LOG", False)
     assert main(["build", *SMALL, "--verbose"]) == 0
-    assert tumcheck.solve._SOLVER_LOG is True
-    monkeypatch.setattr(tumcheck.solve, "_SOLVER_LOG", False)
+    assert tumcheck.solve.highs._SOLVER_LOG is True
+    monkeypatch.setattr(tumcheck.solve.highs, "_SOLVER_LOG", False)
     assert main(["build", *SMALL]) == 0
-    assert tumcheck.solve._SOLVER_LOG is False
+    assert tumcheck.solve.highs._SOLVER_LOG is False

@@ -41,11 +41,13 @@ def test_no_import_cycle():
     graph = import_graph()
     assert graph.has_edge("tumcheck.colgen.lp", "tumcheck.solve")  # the graph sees the imports it should
     assert graph.has_edge("tumcheck.methods", "tumcheck.colgen")  # lazy imports count too
-    assert not graph.has_edge("tumcheck.solve", "tumcheck.colgen")
+    assert graph.has_edge("tumcheck.solve", "tumcheck.solve.ilp")  # a package's parts are modules of their own
+    solve_modules = [m for m in graph if m == "tumcheck.solve" or m.startswith("tumcheck.solve.")]
+    assert not [(m, t) for m in solve_modules for t in graph.successors(m) if t.startswith("tumcheck.colgen")]
     assert cycles(graph) == []
 
 
 def test_the_checker_finds_a_cycle():
     graph = import_graph()
-    graph.add_edge("tumcheck.solve", "tumcheck.colgen")  # what the dispatch inside solve() used to do
+    graph.add_edge("tumcheck.solve.ilp", "tumcheck.colgen")  # what the dispatch inside solve() used to do
     assert any(len(c) > 1 for c in nx.strongly_connected_components(graph))

@@ -429,7 +429,7 @@ def orbit_model(model: Model, group: Symmetries) -> OrbitModel:
 
 def _run(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label, progress):
     """HiGHS's dual simplex on plain arrays: (status, objective, x, row duals)."""
-    from tumcheck.solve import _status
+    from tumcheck.solve.highs import _status
 
     highs = new_highs(verbose, time_limit)
     empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
@@ -457,7 +457,7 @@ def _run(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label, progres
 
 def _infeasibility(model: Model, group: Symmetries, reduced: OrbitModel, highs) -> str:
     """The reason, with the orbit LP's dual ray spread over the orbits and checked on the full model (Farkas)."""
-    from tumcheck.solve import _farkas_check
+    from tumcheck.solve.highs import _farkas_check
 
     reason = (
         f"no surface in the dictionary spans boundary {model.name or '(unnamed)'} with the prescribed conormal "
