@@ -339,15 +339,15 @@ def test_sparse_and_dense_reductions_agree():
 @given(ternary)
 def test_large_block_search_agrees(A):
     """The root-by-root search used for large blocks gives the same answers as the one-mask search."""
-    import tumcheck.determinants as determinants
+    import tumcheck.determinants.squares as squares  # eulerian_squares reads the limit there
 
     expected = exhaustive_tu(A)
-    limit = determinants._BITMASK_LIMIT
-    determinants._BITMASK_LIMIT = 0
+    limit = squares._BITMASK_LIMIT
+    squares._BITMASK_LIMIT = 0
     try:
         balls = exhaustive_tu(A)
     finally:
-        determinants._BITMASK_LIMIT = limit
+        squares._BITMASK_LIMIT = limit
     assert balls.verdict == expected.verdict
     assert balls.stats.get("tested_by_size") == expected.stats.get("tested_by_size")
     assert_consistent(balls, A)
@@ -481,7 +481,8 @@ def test_hole_determinant_agrees_with_bareiss(k, seed, general):
 
 def test_clock_counts_candidates_not_only_search_nodes():
     """Order 2 of a dense block yields many candidates per search node; the time limit must stop them too."""
-    from tumcheck.determinants import _CLOCK_EVERY, search_exhaustive
+    from tumcheck.determinants import search_exhaustive
+    from tumcheck.determinants.clock import _CLOCK_EVERY
 
     A = np.tril(np.ones((40, 40), dtype=np.int64))  # distinct rows and columns, hundreds of 2 x 2 all-ones squares
     graph = SearchGraph.from_matrix(as_integer_matrix(A))
