@@ -40,7 +40,6 @@ import cloudpickle
 from distributed import Client
 
 from tumcheck.sweep import (
-    _run_chunk,
     canonical_spec,
     example_task,
     hunt_sweep,
@@ -50,6 +49,7 @@ from tumcheck.sweep import (
     run_sweep,
     seeded_specs,
 )
+from tumcheck.sweep.worker import _run_chunk
 
 
 def load() -> str:

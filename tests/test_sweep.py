@@ -22,7 +22,6 @@ from tumcheck.sweep import (
     MAIN_THREAD_MODULES,
     MANIFEST_NAME,
     STORE_NAME,
-    _Store,
     canonical_spec,
     describe_results,
     example_task,
@@ -33,12 +32,14 @@ from tumcheck.sweep import (
     phase_table_sweep,
     run_sweep,
     search_sweep,
+    search_task,
     seeded_specs,
     spec_key,
     task_seed,
     to_plain,
     write_phase_table,
 )
+from tumcheck.sweep.store import _Store
 
 # The task functions defined below travel to the workers by value, since the
 # worker processes cannot rely on importing this test module by name.  Workers
@@ -166,6 +167,13 @@ def test_a_folder_holds_one_task_and_one_running_sweep(tmp_path):
             run_sweep(example_task, seeded_specs([{"draws": 1}], 0), busy, progress=False)
     finally:
         store.close()
+
+
+def test_stores_name_the_built_in_tasks_as_before(tmp_path):
+    """sweep.json names the task function by module and name, so a store written earlier still resumes."""
+    for task, name in ((example_task, "example_task"), (search_task, "search_task")):
+        run_sweep(task, [], tmp_path / name, progress=False)
+        assert json.loads((tmp_path / name / MANIFEST_NAME).read_text())["task"] == f"tumcheck.sweep:{name}"
 
 
 # ------------------------------------------------------------------ on a cluster
