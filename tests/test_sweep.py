@@ -171,9 +171,13 @@ def test_a_folder_holds_one_task_and_one_running_sweep(tmp_path):
 
 def test_stores_name_the_built_in_tasks_as_before(tmp_path):
     """sweep.json names the task function by module and name, so a store written earlier still resumes."""
-    for task, name in ((example_task, "example_task"), (search_task, "search_task")):
+    from tumcheck.fig5 import face_task, hunt_task
+
+    tasks = ((example_task, "tumcheck.sweep"), (search_task, "tumcheck.sweep"))
+    for task, module in tasks + ((hunt_task, "tumcheck.fig5"), (face_task, "tumcheck.fig5")):
+        name = task.__name__
         run_sweep(task, [], tmp_path / name, progress=False)
-        assert json.loads((tmp_path / name / MANIFEST_NAME).read_text())["task"] == f"tumcheck.sweep:{name}"
+        assert json.loads((tmp_path / name / MANIFEST_NAME).read_text())["task"] == f"{module}:{name}"
 
 
 # ------------------------------------------------------------------ on a cluster

@@ -34,6 +34,10 @@ def face_task(spec: dict) -> dict:
     return _explore_spec(spec)[3]
 
 
+# Stores name their task function by module and qualified name (sweep.json): keep the name it has always had.
+face_task.__module__ = "tumcheck.fig5"
+
+
 def _explore_spec(spec: dict):
     """``(model, lp, face, plain record)`` of :func:`face_task` (``lp``/``face`` ``None`` when not reached)."""
     from tumcheck.faces import explore_face

@@ -60,6 +60,10 @@ def hunt_task(spec: dict) -> dict:
     return out
 
 
+# Stores name their task function by module and qualified name (sweep.json): keep the name it has always had.
+hunt_task.__module__ = "tumcheck.fig5"
+
+
 def hunt_specs(
     level: str = "default",
     *,
