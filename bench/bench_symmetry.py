@@ -1,4 +1,4 @@
-"""Benchmark: the LP relaxation (9) through its orbit LP (``--method symmetric``) against HiGHS on the full model.
+"""Benchmark: the LP relaxation (9) through its orbit LP (``--method symmetric``, ``orbits``) against HiGHS.
 
 Each solver runs in its own fresh process, from the same parameters, on the
 hemisphere problem (``circle:R`` in ``(2R, 2R, R)``, conormal ``up``) and the
@@ -8,6 +8,10 @@ squares with conormal ``up``:
   the lattice symmetries found and checked, the orbit LP, the LP on its
   optimal face, the exact integrality check, and the optimality certificate
   (:func:`tumcheck.optimality.optimality_certificate`, checked when made);
+* **orbits** -- :func:`tumcheck.orbit_lp.solve_orbit_lp`: the same orbit LP
+  built from the lattice, one quadrangle per orbit, without the full model,
+  then the face and the certificate of its restricted model (the exact
+  pricing of every other quadrangle included);
 * **HiGHS** -- its dual simplex on the full model (:func:`tumcheck.solve.solve_lp`)
   after the same build, with the same exact check and certificate.
 
@@ -20,6 +24,7 @@ Usage::
     python bench/bench_symmetry.py                          # the instances below, one run each
     python bench/bench_symmetry.py --only circle:5 --timeout 900
     python bench/bench_symmetry.py --repeats 3 --only circle:3 --max-edge-sq 5
+    python bench/bench_symmetry.py --solvers orbits symmetric --only circle:4 --max-edge-sq 9
 """
 
 from __future__ import annotations
@@ -57,12 +62,22 @@ def run(solver: str, spec: str, shape, m: int) -> dict:
 
     start = time.perf_counter()
     space = TriangleSpace(tuple(shape), m)
-    model = build_model(space, parse_boundary(space, spec, "up"))
-    build = time.perf_counter() - start
-    result = solve_symmetric(model, gap=False) if solver == "symmetric" else solve_lp(model)
+    boundary = parse_boundary(space, spec, "up")
+    record = {"shape": list(shape), "max_edge_sq": m, "boundary": spec, "conormal": "up"}
+    if solver == "orbits":
+        from tumcheck.orbit_lp import solve_orbit_lp
+
+        build = 0.0
+        result = solve_orbit_lp(space, boundary)
+        record.update(method="orbits", quadrangle_ids=result.details["quadrangle_ids"].tolist())
+        n_cols = space.n_oriented + result.details["dictionary_quadrangles"]
+    else:
+        model = build_model(space, boundary)
+        build = time.perf_counter() - start
+        result = solve_symmetric(model, gap=False) if solver == "symmetric" else solve_lp(model)
+        n_cols = model.n_cols
     certificate = None
     if result.status == "optimal":
-        record = {"shape": list(shape), "max_edge_sq": m, "boundary": spec, "conormal": "up"}
         certificate = optimality_certificate(result, record)
     row = {
         "solver": solver,
@@ -73,13 +88,13 @@ def run(solver: str, spec: str, shape, m: int) -> dict:
         "build": build,
         "total": time.perf_counter() - start,
         "peak_gb": _peak_gb(),
-        "n_cols": model.n_cols,
+        "n_cols": n_cols,
     }
     details = getattr(result, "details", {})
-    for key in ("symmetries", "column_orbits", "row_orbits", "face_columns"):
+    for key in ("symmetries", "column_orbits", "row_orbits", "face_columns", "face_quadrangles"):
         if key in details:
             row[key] = details[key]
-    for key in ("symmetries", "orbit_lp", "face_lp"):
+    for key in ("symmetries", "orbits", "orbit_lp", "face", "face_lp"):
         if key in result.timings:
             row[f"{key}_seconds"] = result.timings[key]
     return row
@@ -91,6 +106,9 @@ def main(argv=None) -> int:
     parser.add_argument("--max-edge-sq", type=int, nargs="+", help="only these max_edge_sq")
     parser.add_argument("--repeats", type=int, default=1, help="fresh runs per solver and instance (median)")
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds per run (the peer's bound)")
+    parser.add_argument(
+        "--solvers", nargs="+", choices=["symmetric", "orbits", "highs"], default=["symmetric", "orbits", "highs"]
+    )
     parser.add_argument("--json", help="write the numbers here (rewritten after every instance)")
     args = parser.parse_args(argv)
     rows = [
@@ -102,7 +120,7 @@ def main(argv=None) -> int:
     records = []
     for spec, shape, m in rows:
         runs = {}
-        for solver in ("symmetric", "highs"):
+        for solver in args.solvers:
             got = [
                 in_fresh_process(with_cpu, run, solver, spec, shape, m, timeout=args.timeout)
                 for _ in range(args.repeats)
@@ -115,10 +133,11 @@ def main(argv=None) -> int:
             if done:
                 medians[solver] = statistics.median(g["total"] for g in done)
                 g = done[0]
+                face = g.get("face_columns", g.get("face_quadrangles"))
                 extra = (
                     f", {len(g.get('symmetries', []))} symmetries, {g.get('column_orbits')} column orbits, face "
-                    f"{g.get('face_columns')} columns"
-                    if solver == "symmetric"
+                    f"{face} {'columns' if solver == 'symmetric' else 'quadrangles'}"
+                    if solver != "highs"
                     else ""
                 )
                 line += (
@@ -128,14 +147,21 @@ def main(argv=None) -> int:
                 )
             else:
                 line += f"\n  {solver:<9} {got[0].get('status')} (timeout {args.timeout:g} s)"
-        if "symmetric" in medians:
-            sym = runs["symmetric"][0]
-            if "highs" in medians:
-                peer = runs["highs"][0]
-                same = abs(peer["objective"] - sym["objective"]) <= 1e-9 * max(1.0, abs(peer["objective"]))
-                line += f"\n  ratio {medians['highs'] / medians['symmetric']:.2f}x, same optimum: {same}"
-            else:
-                line += f"\n  ratio > {args.timeout / medians['symmetric']:.2f}x (the peer did not finish)"
+        for mine in ("symmetric", "orbits"):
+            if mine not in medians:
+                continue
+            sym = next(g for g in runs[mine] if g.get("status") == "optimal")
+            peers = [p for p in ("highs", "symmetric") if p != mine and p in runs]
+            for peer_name in peers:
+                if peer_name in medians:
+                    peer = next(g for g in runs[peer_name] if g.get("status") == "optimal")
+                    same = abs(peer["objective"] - sym["objective"]) <= 1e-9 * max(1.0, abs(peer["objective"]))
+                    line += (
+                        f"\n  {mine} against {peer_name}: {medians[peer_name] / medians[mine]:.2f}x the time, "
+                        f"{peer['peak_gb'] / sym['peak_gb']:.2f}x less memory, same optimum: {same}"
+                    )
+                elif peer_name == "highs":
+                    line += f"\n  {mine}: ratio > {args.timeout / medians[mine]:.2f}x (HiGHS did not finish)"
         print(line, flush=True)
         records.append({"instance": [spec, list(shape), m], "runs": runs})
         if args.json:
