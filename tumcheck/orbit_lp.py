@@ -86,12 +86,13 @@ from tumcheck.symmetry import (
 
 __all__ = ["OrbitLPResult", "estimate_orbit_memory", "solve_orbit_lp"]
 
-# Per orbit column: the representatives' arrays and the orbit matrix (about 90 B) and HiGHS's share of
-# solve.estimate_memory's 600 B per column; per flag of the whole space: the fans, the flag orbits and the
-# spread dual (about 300 B); per orbit row, HiGHS's 2,500 B of symmetry.py.  The face LP (every triangle,
-# the face's quadrangles) is assumed no larger than the orbit LP.
+# Per orbit column: the representatives' arrays, the orbit matrix and HiGHS on the orbit LP; per flag of the
+# whole space: the fans, the flag orbits and the spread dual; per orbit row, HiGHS's 2,500 B of symmetry.py.
+# Measured peaks (GB of 1e9 bytes, order 4): 1.85 at circle:3 with max_edge_sq 9 (2.47 M orbit columns),
+# 5.05 at circle:4 with 9 (7.20 M); 620 B per orbit column puts the estimate 11 % above both.  The face LP
+# (every triangle, the face's quadrangles) is assumed no larger than the orbit LP.
 _ORBIT_BASE = 150e6
-_ORBIT_PER_COLUMN = 700.0
+_ORBIT_PER_COLUMN = 620.0
 _ORBIT_PER_FLAG = 300.0
 _ORBIT_PER_ROW = 2500.0
 
@@ -105,7 +106,7 @@ def estimate_orbit_memory(space: TriangleSpace, order: int | None = None) -> Mem
     :func:`tumcheck.solve.estimate_memory`'s.
 
     >>> print(estimate_orbit_memory(TriangleSpace((8, 8, 4), 13)))
-    2919288 rows x 108759828 columns, nnz 218492752: about 11.45 GB
+    2919288 rows x 108759828 columns, nnz 218492752: about 10.37 GB
     """
     order = largest_group_order(space) if order is None else max(int(order), 1)
     full = estimate_memory(space)
@@ -135,7 +136,9 @@ class _Element:
     checked: bool  # a generator, checked explicitly (the others are its compositions)
 
 
-def _group(space: TriangleSpace, rhs: np.ndarray, fixed: np.ndarray, triangle_cost: np.ndarray, dropped: set[str]):
+def _group(
+    space: TriangleSpace, rhs: np.ndarray, fixed: np.ndarray, triangle_cost: np.ndarray, dropped: dict[str, str]
+):
     """The lattice maps that keep the instance's triangle data, closed under composition."""
     elements: list[_Element] = []
     rejected: dict[str, str] = {}
@@ -146,7 +149,7 @@ def _group(space: TriangleSpace, rhs: np.ndarray, fixed: np.ndarray, triangle_co
         composed = any(reverse == r and np.array_equal(point_map, p) for p, r in accepted)
         if not composed:
             if name in dropped:
-                rejected[name] = "a quadrangle's cost is not invariant"
+                rejected[name] = dropped[name]
                 continue
             triangle_map = _triangle_map(space, point_map, reverse)
             if (triangle_map < 0).any():
@@ -198,8 +201,8 @@ class _Representatives:
     cost: np.ndarray
 
 
-def _representatives(fans, costs, elements, block_pairs, bar) -> _Representatives | str:
-    """One quadrangle per orbit, streamed; or the name of a checked map under which a cost is not invariant."""
+def _representatives(fans, costs, elements, block_pairs, bar) -> _Representatives | tuple[str, str]:
+    """One quadrangle per orbit, streamed; or the first map that fails on a quadrangle, and why."""
     order = len(elements) + 1
     parts: list[tuple[np.ndarray, ...]] = []
     for block in fans.blocks(block_pairs):
@@ -209,9 +212,9 @@ def _representatives(fans, costs, elements, block_pairs, bar) -> _Representative
         for element in elements:
             image, valid = _image_pairs(fans, block, element.flag_map)
             if not valid:
-                return element.name
+                return element.name, "a quadrangle's image is not a quadrangle"
             if element.checked and not np.array_equal(costs.pair_costs(image), cost):
-                return element.name
+                return element.name, "a quadrangle's cost is not invariant"
             least &= block.ids <= image.ids
             stabilizer += image.ids == block.ids
         keep = np.flatnonzero(least)
@@ -307,7 +310,7 @@ def solve_orbit_lp(
     costs = QuadrangleCosts(fans, energy, area_weight=area_weight)
     rhs = rhs_d(boundary)
     fixed = np.asarray(boundary.fixed_triangles, dtype=np.int64)
-    dropped: set[str] = set()
+    dropped: dict[str, str] = {}
     while True:
         elements, rejected = _group(space, rhs, fixed, costs.triangle, dropped)
         bar = None
@@ -325,9 +328,15 @@ def solve_orbit_lp(
         finally:
             if bar is not None:
                 bar.close()
-        if not isinstance(reps, str):
+        if isinstance(reps, _Representatives):
             break
-        dropped.add(reps)  # that generator is no symmetry of the costs: start again without it
+        name, reason = reps
+        # A generator that fails is dropped and the stream starts again without it.  A composed map can fail
+        # first only if one of its generators fails elsewhere, which one is not known: then no map is kept.
+        if next(e for e in elements if e.name == name).checked:
+            dropped[name] = reason
+        else:
+            dropped.update(dict.fromkeys(lattice_maps(space), f"{name}: {reason}"))
     order = len(elements) + 1
     check_memory(estimate_orbit_memory(space, order), max_memory)
     matrix, orbit_rhs, orbit_cost, lower, upper, row_orbit, row_sizes = _orbit_matrix(
