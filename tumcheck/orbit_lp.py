@@ -355,7 +355,7 @@ def solve_orbit_lp(
         f"HiGHS dual simplex on the orbit LP of {order} lattice symmetries built from the lattice, then on its face"
     )
     t0 = time.perf_counter()
-    status, message, objective, _, y_orbit, iterations, _ = _run(
+    status, message, objective, _, y_orbit, iterations, orbit_highs = _run(
         matrix,
         orbit_rhs,
         orbit_cost,
@@ -368,7 +368,8 @@ def solve_orbit_lp(
     )
     timings["orbit_lp"] = time.perf_counter() - t0
     details.update(orbit_objective=objective, orbit_iterations=iterations)
-    del matrix, reps
+    # HiGHS's orbit LP is the largest thing held: free it before the face is priced and solved.
+    del matrix, reps, orbit_highs, _, orbit_cost, lower, upper
     dual = None if y_orbit is None else (y_orbit / row_sizes)[row_orbit]
     if status != "optimal":
         empty = np.zeros(0, dtype=np.int64)

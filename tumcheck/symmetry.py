@@ -39,10 +39,10 @@ right-hand side, fixed columns, bounds, costs bit for bit):
 
 Limits: the full model is built, checked and kept (the face LP prices every
 column of it), so memory grows with the whole dictionary and only HiGHS's
-part shrinks with the group (:func:`estimate_symmetric_memory`).  The orbit
-LP could be built from one representative column per orbit, edge block by
-edge block as :mod:`tumcheck.colgen` generates quadrangles, with the face
-priced in the same streamed way; that is not done here.
+part shrinks with the group (:func:`estimate_symmetric_memory`).
+:mod:`tumcheck.orbit_lp` builds the same orbit LP from one representative
+quadrangle per orbit, edge block by edge block, and prices the face in the
+same streamed way, without the full model (``--method orbits``).
 
 >>> from tumcheck.boundary import parse_boundary
 >>> from tumcheck.lattice import TriangleSpace
