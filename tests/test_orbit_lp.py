@@ -105,3 +105,14 @@ def test_a_space_too_large_is_refused_up_front_with_its_estimate(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "GB" in err[0]
     assert main([*argv[:-4], "--boundary", "circle:5", "--method", "orbits", "--drop-flat-folds"]) == 2
+
+
+def test_a_time_limit_returns_a_proven_bound_never_an_exception(tmp_path):
+    argv = ["solve", "--shape", "6", "6", "3", "--max-edge-sq", "5", "--boundary", "circle:3", "--conormal", "up"]
+    rc = main([*argv, "--method", "orbits", "--time-limit", "1", "--quiet", "--out", str(tmp_path)])
+    certificate = json.loads((tmp_path / "certificate.json").read_text())
+    assert main(["verify", str(tmp_path / "certificate.json")]) == 0
+    if rc == 1:  # stopped (the usual case): a bound below the optimum 45.4082, and no point
+        assert certificate["point"] is None and 0 < certificate["lower_bound_float"] <= 45.4083
+    else:  # a fast machine finished within the second: then it is the optimum, certified
+        assert rc == 0 and certificate["optimal"]
