@@ -116,3 +116,12 @@ def test_a_time_limit_returns_a_proven_bound_never_an_exception(tmp_path):
         assert certificate["point"] is None and 0 < certificate["lower_bound_float"] <= 45.4083
     else:  # a fast machine finished within the second: then it is the optimum, certified
         assert rc == 0 and certificate["optimal"]
+
+
+@pytest.mark.parametrize("method", ["orbits", "symmetric"])
+@pytest.mark.parametrize("option", [["--formulation", "B"], ["--lp-method", "ipm"], ["--explore-face", "2"]])
+def test_options_the_orbit_methods_cannot_honour_are_one_line_before_anything_runs(capsys, method, option):
+    argv = ["solve", "--shape", "2", "2", "1", "--max-edge-sq", "2", "--boundary", "rect:2x2", "--conormal", "up"]
+    assert main([*argv, "--method", method, *option]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and len(captured.err.strip().splitlines()) == 1

@@ -151,6 +151,10 @@ def _run_solve(args) -> int:
         raise InputError(f"--partners-per-leak {args.partners_per_leak}: must be from 1 to {MAX_PARTNERS_PER_LEAK}")
     if args.explore_face is not None and (args.ilp or args.formulation != "D" or args.explore_face < 0):
         raise InputError("--explore-face N (N >= 0) explores the LP relaxation's face: without --ilp, formulation D")
+    if args.method in ("symmetric", "orbits") and (args.formulation != "D" or args.lp_method != "simplex"):
+        raise InputError(f"method {args.method!r} solves the D formulation (eqs. 8-10) with the dual simplex")
+    if args.explore_face is not None and args.method in ("symmetric", "orbits"):
+        raise InputError("--explore-face needs a basis of the full model (--method highs) or --method colgen")
     if args.explore_face is not None and args.method != "colgen":
         growth["keep_basis"] = True  # the full model's basis, for the face (column generation keeps its own)
     # Every option is checked: now the plan is printed.
