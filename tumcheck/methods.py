@@ -31,9 +31,39 @@ from tumcheck.errors import InputError
 from tumcheck.lattice import TriangleSpace
 from tumcheck.solve import GapReport, SolveResult, build_model, solve
 
-__all__ = ["METHODS", "solve_by_method"]
+__all__ = ["METHODS", "check_method_options", "solve_by_method"]
 
 METHODS = ("highs", "colgen", "symmetric", "orbits")
+
+
+def check_method_options(
+    method: str,
+    *,
+    formulation: str = "D",
+    lp_method: str = "simplex",
+    keep_basis: bool = False,
+    colgen_options: dict | None = None,
+) -> None:
+    """``InputError`` (one line) when ``method`` cannot honour the other options; nothing is built.
+
+    Only the full model in HiGHS solves formulation B, by interior point, or
+    keeps its basis; the growth options steer column generation alone.  The CLI
+    calls this before it prints its plan, :func:`solve_by_method` before it solves.
+
+    >>> check_method_options("orbits", formulation="B")
+    Traceback (most recent call last):
+    ...
+    tumcheck.errors.InputError: method 'orbits' solves the D formulation (eqs. 8-10) with the dual simplex only
+    """
+    if method not in METHODS:
+        raise InputError(f"unknown method {method!r}: expected one of {', '.join(repr(m) for m in METHODS)}")
+    if method != "colgen" and colgen_options:
+        option = next(iter(colgen_options))
+        raise InputError(f"{option} steers column generation: use it with method 'colgen'")
+    if method != "highs" and (formulation != "D" or lp_method != "simplex"):
+        raise InputError(f"method {method!r} solves the D formulation (eqs. 8-10) with the dual simplex only")
+    if method in ("symmetric", "orbits") and keep_basis:
+        raise InputError(f"method {method!r} keeps no basis of the full model (a face exploration needs one)")
 
 
 def solve_by_method(
@@ -65,26 +95,14 @@ def solve_by_method(
     ``keep_basis`` keeps the full model's optimal basis on the LP result (for
     :func:`tumcheck.faces.explore_face`).
     """
-    if method not in METHODS:
-        raise InputError(f"unknown method {method!r}: expected one of {', '.join(repr(m) for m in METHODS)}")
-    if method != "colgen" and colgen_options:
-        option = next(iter(colgen_options))
-        raise InputError(f"{option} steers column generation: use it with method 'colgen'")
+    check_method_options(
+        method, formulation=formulation, lp_method=lp_method, keep_basis=keep_basis, colgen_options=colgen_options
+    )
     if method == "orbits":
-        return _solve_orbits(
-            space,
-            boundary,
-            energy,
-            ilp=ilp,
-            formulation=formulation,
-            drop_flat_folds=drop_flat_folds,
-            lp_method=lp_method,
-            time_limit=time_limit,
-            max_memory=max_memory,
-            progress=progress,
-            verbose=verbose,
-            keep_basis=keep_basis,
-        )
+        from tumcheck.orbit_lp import solve_orbit_lp
+
+        options = dict(drop_flat_folds=drop_flat_folds, time_limit=time_limit, max_memory=max_memory)
+        return solve_orbit_lp(space, boundary, energy, ilp=ilp, progress=progress, verbose=verbose, **options)
     if method in ("highs", "symmetric"):
         full_model = _solve_symmetric if method == "symmetric" else solve
         return full_model(
@@ -104,8 +122,6 @@ def solve_by_method(
         )
     from tumcheck.colgen import solve_colgen, solve_ilp_colgen
 
-    if formulation != "D" or lp_method != "simplex":
-        raise InputError("method 'colgen' solves the D formulation (eqs. 8-10) with the dual simplex only")
     options = dict(drop_flat_folds=drop_flat_folds, time_limit=time_limit, progress=progress, **colgen_options)
     lp = None if ilp else solve_colgen(space, boundary, energy, **options)
     if lp is not None and not (gap and lp.status == "optimal" and not lp.integrality.integral):
@@ -151,8 +167,6 @@ def _solve_symmetric(
     from tumcheck.solve import check_memory
     from tumcheck.symmetry import estimate_symmetric_memory, solve_symmetric
 
-    if formulation != "D" or lp_method != "simplex" or keep_basis:
-        raise InputError("method 'symmetric' solves the D formulation (eqs. 8-10) with the dual simplex, no basis")
     # The largest group the box allows gives the least memory the method can need; once the group is
     # known, solve_symmetric checks again with its order.
     check_memory(estimate_symmetric_memory(space), max_memory)
@@ -162,28 +176,3 @@ def _solve_symmetric(
     return solve_symmetric(
         model, ilp=ilp, gap=gap, time_limit=left, progress=progress, verbose=verbose, max_memory=max_memory
     )
-
-
-def _solve_orbits(
-    space,
-    boundary,
-    energy,
-    *,
-    ilp,
-    formulation,
-    drop_flat_folds,
-    lp_method,
-    time_limit,
-    max_memory,
-    progress,
-    verbose,
-    keep_basis,
-) -> SolveResult:
-    """``method="orbits"``: the orbit LP built from the lattice (:mod:`tumcheck.orbit_lp`), never the full model."""
-    from tumcheck.orbit_lp import solve_orbit_lp
-
-    if formulation != "D" or lp_method != "simplex" or keep_basis:
-        raise InputError("method 'orbits' solves the D formulation (eqs. 8-10) with the dual simplex, no basis")
-    options = dict(time_limit=time_limit, progress=progress, verbose=verbose, max_memory=max_memory)
-    options["drop_flat_folds"] = drop_flat_folds
-    return solve_orbit_lp(space, boundary, energy, ilp=ilp, **options)

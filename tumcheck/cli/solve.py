@@ -115,7 +115,7 @@ def _run_solve(args) -> int:
     from tumcheck.fig5 import hunt_boundary
     from tumcheck.files import write_text
     from tumcheck.lattice import TriangleSpace
-    from tumcheck.methods import solve_by_method
+    from tumcheck.methods import check_method_options, solve_by_method
     from tumcheck.solve import check_memory, estimate_memory
 
     space = TriangleSpace(tuple(args.shape), args.max_edge_sq)
@@ -151,12 +151,11 @@ def _run_solve(args) -> int:
         raise InputError(f"--partners-per-leak {args.partners_per_leak}: must be from 1 to {MAX_PARTNERS_PER_LEAK}")
     if args.explore_face is not None and (args.ilp or args.formulation != "D" or args.explore_face < 0):
         raise InputError("--explore-face N (N >= 0) explores the LP relaxation's face: without --ilp, formulation D")
-    if args.method in ("symmetric", "orbits") and (args.formulation != "D" or args.lp_method != "simplex"):
-        raise InputError(f"method {args.method!r} solves the D formulation (eqs. 8-10) with the dual simplex")
-    if args.explore_face is not None and args.method in ("symmetric", "orbits"):
-        raise InputError("--explore-face needs a basis of the full model (--method highs) or --method colgen")
     if args.explore_face is not None and args.method != "colgen":
         growth["keep_basis"] = True  # the full model's basis, for the face (column generation keeps its own)
+    check_method_options(
+        args.method, formulation=args.formulation, lp_method=args.lp_method, keep_basis=growth.get("keep_basis", False)
+    )
     # Every option is checked: now the plan is printed.
     if args.method == "colgen":
         print(f"{space}: the full model would need {estimate}; column generation builds only its region")
