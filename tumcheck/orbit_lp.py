@@ -60,7 +60,8 @@ import scipy.sparse as sp
 
 from tumcheck.colgen.certificates import restricted_model
 from tumcheck.colgen.costs import QuadrangleCosts
-from tumcheck.colgen.fans import DEFAULT_BLOCK_PAIRS, EdgeFans, PairBlock
+from tumcheck.colgen.fans import DEFAULT_BLOCK_PAIRS, EdgeFans
+from tumcheck.colgen.orbits import image_pairs, instance_group
 from tumcheck.colgen.pricing import price_dictionary
 from tumcheck.errors import InputError
 from tumcheck.lattice import TriangleSpace
@@ -75,11 +76,8 @@ from tumcheck.solve import (
 )
 from tumcheck.symmetry import (
     FACE_TOLERANCE,
-    _closure,
-    _flag_map,
     _orbits,
     _run,
-    _triangle_map,
     largest_group_order,
     lattice_maps,
 )
@@ -127,72 +125,6 @@ class OrbitLPResult(SolveResult):
 
 
 @dataclass
-class _Element:
-    """One map of the group: its name, and the oriented triangle and flag permutations."""
-
-    name: str
-    triangle_map: np.ndarray
-    flag_map: np.ndarray
-    checked: bool  # a generator, checked explicitly (the others are its compositions)
-
-
-def _group(
-    space: TriangleSpace, rhs: np.ndarray, fixed: np.ndarray, triangle_cost: np.ndarray, dropped: dict[str, str]
-):
-    """The lattice maps that keep the instance's triangle data, closed under composition."""
-    elements: list[_Element] = []
-    rejected: dict[str, str] = {}
-    accepted: list[tuple[np.ndarray, bool]] = []
-    fixed_sorted = np.sort(fixed)
-    for name, point_map in lattice_maps(space).items():
-        reverse = name.startswith("mirror")
-        composed = any(reverse == r and np.array_equal(point_map, p) for p, r in accepted)
-        if not composed:
-            if name in dropped:
-                rejected[name] = dropped[name]
-                continue
-            triangle_map = _triangle_map(space, point_map, reverse)
-            if (triangle_map < 0).any():
-                rejected[name] = "a triangle's image is not in the dictionary"
-                continue
-            flag_map = _flag_map(space, point_map, triangle_map)
-            if not np.array_equal(rhs[flag_map], rhs):
-                rejected[name] = "the right-hand side is not invariant"
-                continue
-            if not np.array_equal(np.sort(triangle_map[fixed]), fixed_sorted):
-                rejected[name] = "the fixed triangles are not invariant"
-                continue
-            if not np.array_equal(triangle_cost[triangle_map], triangle_cost):
-                rejected[name] = "a triangle's cost is not invariant"
-                continue
-            accepted = _closure(accepted + [(point_map, reverse)])
-        else:
-            triangle_map = _triangle_map(space, point_map, reverse)
-            flag_map = _flag_map(space, point_map, triangle_map)
-        elements.append(_Element(name, triangle_map, flag_map, not composed))
-    return elements, rejected
-
-
-def _image_pairs(fans: EdgeFans, block: PairBlock, flag_map: np.ndarray) -> tuple[PairBlock, bool]:
-    """The quadrangles of ``block`` under a flag permutation, and whether every image is a quadrangle."""
-    a, b = flag_map[block.plus_flag], flag_map[block.minus_flag]
-    pos_a, plus_a = fans.flag_positions(a)
-    pos_b, plus_b = fans.flag_positions(b)
-    plus_pos = np.where(plus_a, pos_a, pos_b)
-    minus_pos = np.where(plus_a, pos_b, pos_a)
-    edge = fans.position_edge[plus_pos]
-    valid = bool(np.all(plus_a != plus_b) and np.array_equal(fans.position_edge[minus_pos], edge))
-    plus, minus = fans.plus_triangle[plus_pos], fans.minus_triangle[minus_pos]
-    start, k = fans.start[edge], fans.k[edge]
-    ids = fans.quad_start[edge] + (plus_pos - start) * k + (minus_pos - start)
-    # Built here, not by the fans: they would drop flat folds, and the image of a kept pair is kept anyway.
-    image = PairBlock(
-        edge, plus, minus, 3 * plus + fans.side[plus_pos], 3 * minus + fans.side[minus_pos], ids, block.source
-    )
-    return image, valid
-
-
-@dataclass
 class _Representatives:
     ids: np.ndarray
     sizes: np.ndarray
@@ -210,7 +142,7 @@ def _representatives(fans, costs, elements, block_pairs, bar) -> _Representative
         least = np.ones(block.size, dtype=bool)
         stabilizer = np.ones(block.size, dtype=np.int64)
         for element in elements:
-            image, valid = _image_pairs(fans, block, element.flag_map)
+            image, valid = image_pairs(fans, block, element.flag_map)
             if not valid:
                 return element.name, "a quadrangle's image is not a quadrangle"
             if element.checked and not np.array_equal(costs.pair_costs(image), cost):
@@ -312,7 +244,7 @@ def solve_orbit_lp(
     fixed = np.asarray(boundary.fixed_triangles, dtype=np.int64)
     dropped: dict[str, str] = {}
     while True:
-        elements, rejected = _group(space, rhs, fixed, costs.triangle, dropped)
+        elements, rejected = instance_group(space, rhs, fixed, costs.triangle, dropped)
         bar = None
         if progress:
             from tqdm import tqdm

@@ -202,19 +202,22 @@ def _triangle_map(space: TriangleSpace, point_map: np.ndarray, reverse: bool) ->
     return np.where(found, 2 * position + (after != ordered[:, 1]), -1)
 
 
-def _flag_map(space: TriangleSpace, point_map: np.ndarray, triangle_map: np.ndarray) -> np.ndarray:
-    """Flag id ``3 T + k`` -> image flag (the image triangle's side on the image edge)."""
-    flags = np.arange(3 * space.n_oriented)
+def _flag_map(
+    space: TriangleSpace, point_map: np.ndarray, triangle_map: np.ndarray, flags: np.ndarray | None = None
+) -> np.ndarray:
+    """Flag id ``3 T + k`` -> image flag (the image triangle's side on the image edge), for every flag or ``flags``.
+
+    The image side is the one opposite the image of the corner opposite side ``k``.
+    """
+    flags = np.arange(3 * space.n_oriented) if flags is None else np.asarray(flags, dtype=np.int64)
     tri, side = flags // 3, flags % 3
-    corners = space.triangles[tri // 2]
-    ends = np.sort(point_map[np.take_along_axis(corners, SIDE_VERTICES[side], axis=1)], axis=1)
+    opposite = 3 - SIDE_VERTICES.sum(axis=1)  # the corner not on each side
+    side_opposite = np.argsort(opposite)  # the side opposite each corner
+    corner = space.triangles[tri // 2, opposite[side]]
     image = triangle_map[tri]
     image_corners = space.triangles[image // 2]
-    image_side = np.full(len(flags), -1, dtype=np.int64)
-    for k in range(3):
-        sides = image_corners[:, SIDE_VERTICES[k]]
-        image_side[(sides[:, 0] == ends[:, 0]) & (sides[:, 1] == ends[:, 1])] = k
-    return 3 * image + image_side
+    position = np.argmax(image_corners == point_map[corner][:, None], axis=1)
+    return 3 * image + side_opposite[position]
 
 
 def _column_keys(A: sp.csc_array, row_map: np.ndarray, n_rows: int) -> np.ndarray:

@@ -27,6 +27,7 @@ from tumcheck.colgen.certificates import restricted_model
 from tumcheck.colgen.costs import QuadrangleCosts
 from tumcheck.colgen.fans import DEFAULT_BLOCK_PAIRS, EdgeFans
 from tumcheck.colgen.master import KIND_QUADRANGLE, KIND_TRIANGLE, RelaxedMaster
+from tumcheck.colgen.orbits import MasterOrbits, SymmetryBroken, instance_group, vertex_on_support
 from tumcheck.colgen.pricing import price_dictionary
 from tumcheck.colgen.region import check_growth
 from tumcheck.errors import InputError
@@ -62,6 +63,7 @@ def solve_colgen(
     extension: Literal["area", "zero"] = "area",
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
     fans: EdgeFans | None = None,
+    symmetry: bool = True,
 ) -> ColumnGenerationResult:
     """The LP relaxation (9) by row and column generation, with the final pricing round as proof.
 
@@ -100,6 +102,16 @@ def solve_colgen(
     each triangle's cost on each of its flags, ``"zero"`` 0 (the same when
     the energy has no area term).  Both prove the same optimum; with an area
     term ``"area"`` makes leaks cost and keeps the region near the surface.
+
+    ``symmetry`` (default True): when the instance is invariant under lattice
+    maps of the box (:func:`~tumcheck.colgen.orbits.instance_group`; not with an
+    explicit ``cost``), the master is solved on their orbits and the region
+    grows by whole orbits (:mod:`tumcheck.colgen.orbits`); the answer is a
+    vertex found on the support of the symmetric optimum, and the proof is
+    the same final pricing.  ``details["symmetries"]`` names the maps used
+    (``[]`` for none), ``details["master_orbit_columns"]`` counts the master's
+    columns; a map that fails on a quadrangle (``details["symmetry_dropped"]``)
+    makes the run start again without the group.
     """
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
@@ -116,9 +128,35 @@ def solve_colgen(
     costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     rhs = rhs_d(boundary)
     fixed = boundary.fixed_triangles
+    orbits = None
+    if symmetry and cost is None:
+        elements, _ = instance_group(space, rhs, fixed, costs.triangle, {})
+        orbits = MasterOrbits(fans, costs, elements) if elements else None
+    if orbits is not None:
+        try:
+            return _solve(locals(), orbits)
+        except SymmetryBroken as broken:
+            result = _solve(locals(), None, time.perf_counter() - start)
+            result.details["symmetry_dropped"] = str(broken)
+            return result
+    return _solve(locals(), None)
+
+
+def _solve(setup: dict[str, Any], orbits: MasterOrbits | None, spent: float = 0.0) -> ColumnGenerationResult:
+    """The loop of :func:`solve_colgen` on its validated arguments and data (``setup``: its locals)."""
+    space, boundary, fans, costs, rhs, fixed = (
+        setup[k] for k in ("space", "boundary", "fans", "costs", "rhs", "fixed")
+    )
+    extension, flat_depth, partners_per_leak = setup["extension"], setup["flat_depth"], setup["partners_per_leak"]
+    time_limit, max_rounds, progress = setup["time_limit"], setup["max_rounds"], setup["progress"]
+    tol, pricing_tolerance, final_pricing = setup["tol"], setup["pricing_tolerance"], setup["final_pricing"]
+    block_pairs, timings = setup["block_pairs"], dict(setup["timings"])
+    start = setup["start"]
+    if time_limit is not None:
+        time_limit = time_limit - spent
     # A negative triangle cost gets no share: the extension stays feasible for the outside columns.
     outside = np.maximum(costs.triangle, 0.0) / 3.0 if extension == "area" else None
-    master = RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak, outside)
+    master = RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak, outside, orbits)
     master.add_triangles(fixed)
     timings["setup"] = time.perf_counter() - start
 
@@ -226,6 +264,9 @@ def solve_colgen(
     order = np.argsort(ref[quad_cols], kind="stable")
     quad_cols = quad_cols[order]
     ids = ref[quad_cols]
+    if orbits is not None:
+        # The model holds every member of the generated orbits; each takes its representative's value.
+        ids, quad_values = orbits.spread_quadrangles(ids, x_master[quad_cols] if status == "optimal" else 0.0 * ids)
     t0 = time.perf_counter()
     model = restricted_model(fans, costs, boundary, ids, boundary.name)
     timings["model"] = time.perf_counter() - t0
@@ -245,6 +286,8 @@ def solve_colgen(
         "flat_depth": flat_depth,
         "partners_per_leak": partners_per_leak,
         "history": history,
+        "symmetries": [] if orbits is None else orbits.names,
+        "master_orbit_columns": int(master.col_kind.size),
     }
     empty = np.zeros(0, dtype=np.int64)
     result = ColumnGenerationResult(
@@ -282,11 +325,21 @@ def solve_colgen(
         # The last round's primal point and full duals: the master has not changed since.
         x = np.zeros(model.n_cols)
         tri_cols = np.flatnonzero(kind == KIND_TRIANGLE)
-        x[ref[tri_cols]] = x_master[tri_cols]
-        x[space.n_oriented :] = x_master[quad_cols]
         details["duals"] = duals
         result.dual = np.asarray(duals, dtype=np.float64)
         t0 = time.perf_counter()
+        if orbits is None:
+            x[ref[tri_cols]] = x_master[tri_cols]
+            x[space.n_oriented :] = x_master[quad_cols]
+        else:
+            # The symmetric optimum is in general no vertex: the LP on its support gives one, no costlier.
+            x[: space.n_oriented] = orbits.spread_triangles(ref[tri_cols], x_master[tri_cols], space.n_oriented)
+            x[space.n_oriented :] = quad_values
+            vertex, vertex_message = vertex_on_support(model, x, pricing_tolerance, duals)
+            if vertex is not None:
+                x = vertex
+            else:
+                result.message = f"no vertex found on the symmetric optimum's support ({vertex_message}); "
         result.x = x
         result.objective = float(model.cost @ x)
         result.integrality = check_integrality(model, x, tol=tol)
@@ -294,7 +347,7 @@ def solve_colgen(
         result.triangles = np.flatnonzero(x[: space.n_oriented] > tol)
         result.quadrangles = np.flatnonzero(x[space.n_oriented :] > tol)
         bound = final.lagrangian_bound
-        result.message = (
+        result.message = (result.message if orbits is not None and vertex is None else "") + (
             f"optimal: {rounds} rounds, region of {details['region_triangles']} triangles, {len(ids)} of "
             f"{fans.n_quadrangles} quadrangles generated; final pricing ({final.mode}) over the whole dictionary "
             f"({final.priced} quadrangles priced, {final.bounded} certified by their edge's bound): "

@@ -33,10 +33,14 @@ degenerate and blow up, and the master then swallowed most of the dictionary.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
+import scipy.sparse as sp
 
 from tumcheck.colgen.costs import QuadrangleCosts
-from tumcheck.colgen.fans import EdgeFans
+from tumcheck.colgen.fans import EdgeFans, PairBlock
+from tumcheck.colgen.orbits import MasterOrbits
 from tumcheck.colgen.region import CandidateLists, GrowingArray, flat_closure
 from tumcheck.solve import new_highs
 
@@ -64,8 +68,10 @@ class RelaxedMaster:
         flat_depth: int,
         partners_per_leak: int = 2,
         extension: np.ndarray | None = None,
+        orbits: MasterOrbits | None = None,
     ):
         self.fans, self.costs, self.rhs, self.fixed = fans, costs, rhs, fixed
+        self.orbits = orbits
         self.extension = np.zeros(fans.space.n_oriented) if extension is None else np.asarray(extension, float)
         self.flat_depth = int(flat_depth)
         self.partners_per_leak = int(partners_per_leak)  # 1..MAX_PARTNERS_PER_LEAK, checked by solve_colgen
@@ -82,6 +88,7 @@ class RelaxedMaster:
         self.in_region = np.zeros(space.n_oriented, dtype=bool)
         self.row_of = np.full(3 * space.n_oriented, -1, dtype=np.int64)
         self.row_flag = GrowingArray(np.int64)
+        self.row_size = GrowingArray(np.float64)  # flags in each row's orbit (1 without a group)
         self.frontier_col = GrowingArray(np.int64, fill=-1)
         self.frontier_tri = GrowingArray(np.int64, fill=-1)
         self.candidates = CandidateLists(fans, costs, self.extension)
@@ -96,6 +103,7 @@ class RelaxedMaster:
         self.pool_plus = GrowingArray(np.int64)
         self.pool_minus = GrowingArray(np.int64)
         self.pool_ids = GrowingArray(np.int64)
+        self.pool_size = GrowingArray(np.int64)
         self.pool_alive = GrowingArray(bool)
 
     # ------------------------------------------------------------ columns
@@ -117,12 +125,23 @@ class RelaxedMaster:
             self.col_ref.extend(np.asarray(ref, dtype=np.int64))
         return first + np.arange(n, dtype=np.int64)
 
-    def _add_quadrangles(self, cost, plus_flag, minus_flag, ids) -> None:
+    def _orbit_entries(self, rows: np.ndarray, signs: float, sizes: np.ndarray):
+        """Column entries of orbit columns: ``rows`` (one line per column) get ``signs * |O| / |R|``, entries of
+        one column in the same row added up (a map that fixes the column may pair two of its rows)."""
+        n, width = rows.shape
+        values = signs * (sizes[:, None] / self.row_size.data[rows])
+        if self.orbits is None:
+            return np.arange(0, width * n, width), rows.ravel(), values.ravel()
+        columns = np.repeat(np.arange(n), width)
+        matrix = sp.csc_array((values.ravel(), (rows.ravel(), columns)), shape=(self.row_flag.size, n))
+        matrix.sum_duplicates()
+        return matrix.indptr[:-1], matrix.indices, matrix.data
+
+    def _add_quadrangles(self, cost, plus_flag, minus_flag, ids, sizes) -> None:
         n = len(ids)
-        rows = np.stack([self.row_of[plus_flag], self.row_of[minus_flag]], axis=1).ravel()
-        self._add_columns(
-            KIND_QUADRANGLE, ids, cost, np.zeros(n), np.ones(n), np.arange(0, 2 * n, 2), rows, -np.ones(2 * n)
-        )
+        rows = np.stack([self.row_of[plus_flag], self.row_of[minus_flag]], axis=1)
+        starts, index, values = self._orbit_entries(rows, -1.0, sizes.astype(np.float64))
+        self._add_columns(KIND_QUADRANGLE, ids, sizes * cost, np.zeros(n), np.ones(n), starts, index, values)
         self.generated += n
 
     def _set_frontier(self, rows: np.ndarray) -> None:
@@ -140,55 +159,95 @@ class RelaxedMaster:
         self.frontier_cost.data[rows] = np.where(live, cost, np.inf)
         rows_live = rows[live]
         n = len(rows_live)
+        # The orbit of a frontier column is its flag's: coefficient -1 in its row, cost |R| m_f.
         cols = self._add_columns(
-            KIND_FRONTIER, rows_live, cost[live], np.zeros(n), np.ones(n), np.arange(n), rows_live, -np.ones(n)
+            KIND_FRONTIER,
+            rows_live,
+            self.row_size.data[rows_live] * cost[live],
+            np.zeros(n),
+            np.ones(n),
+            np.arange(n),
+            rows_live,
+            -np.ones(n),
         )
         self.frontier_col.data[rows_live] = cols
 
     # ------------------------------------------------------------ region
     def add_triangles(self, triangles: np.ndarray) -> int:
-        """Add triangles (and their flat continuations, ``flat_depth`` steps) to the region; returns how many."""
-        new_tri, levels, blocks = flat_closure(self.fans, self.costs, self.in_region, triangles, self.flat_depth)
+        """Add triangles (and their flat continuations, ``flat_depth`` steps) to the region; returns how many.
+
+        With a group (``orbits``) the region grows by whole orbits: one row per new flag orbit, one column
+        per new triangle or quadrangle orbit (:mod:`tumcheck.colgen.orbits`).
+        """
+        triangles = np.asarray(triangles, dtype=np.int64)
+        if self.orbits is not None:
+            triangles = self.orbits.close(triangles)
+        new_tri, levels, blocks = flat_closure(
+            self.fans, self.costs, self.in_region, triangles, self.flat_depth, self.orbits
+        )
         if not len(new_tri):
             return 0
-        # Rows and triangle columns of the whole batch.
+        # Rows (one per flag orbit) and triangle columns (one per triangle orbit) of the whole batch.
         self.in_region[new_tri] = True
         new_flags = (3 * new_tri[:, None] + np.arange(3)).ravel()
+        if self.orbits is None:
+            flag_rep, flag_size = new_flags, np.ones(len(new_flags))
+            tri_rep, tri_size = new_tri, np.ones(len(new_tri))
+        else:
+            flag_rep, flag_size = self.orbits.flag_orbits(new_flags)
+            tri_rep, tri_size = self.orbits.triangle_orbits(new_tri)
+        is_rep_flag = flag_rep == new_flags
+        rep_flags = new_flags[is_rep_flag]
         first_row = self.row_flag.size
-        self.row_of[new_flags] = first_row + np.arange(len(new_flags))
-        self.row_flag.extend(new_flags)
-        self.frontier_col.extend(np.full(len(new_flags), -1))
-        self.frontier_tri.extend(np.full(len(new_flags), -1))
-        self.frontier_cost.extend(np.full(len(new_flags), np.inf))
-        self.candidates.extend(len(new_flags))
-        rhs = self.rhs[new_flags].astype(np.float64)
+        self.row_of[rep_flags] = first_row + np.arange(len(rep_flags))
+        self.row_of[new_flags] = self.row_of[flag_rep]
+        self.row_flag.extend(rep_flags)
+        self.row_size.extend(flag_size[is_rep_flag].astype(np.float64))
+        n_rows = len(rep_flags)
+        self.frontier_col.extend(np.full(n_rows, -1))
+        self.frontier_tri.extend(np.full(n_rows, -1))
+        self.frontier_cost.extend(np.full(n_rows, np.inf))
+        self.candidates.extend(n_rows)
+        rhs = self.rhs[rep_flags].astype(np.float64)
         empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
-        self.highs.addRows(len(new_flags), rhs, rhs, 0, empty_i, empty_i, empty_f)
-        n = len(new_tri)
-        lower = self.is_fixed[new_tri].astype(np.float64)
+        self.highs.addRows(n_rows, rhs, rhs, 0, empty_i, empty_i, empty_f)
+        is_rep_tri = tri_rep == new_tri
+        rep_tri, sizes = new_tri[is_rep_tri], tri_size[is_rep_tri].astype(np.float64)
+        n = len(rep_tri)
+        starts, index, values = self._orbit_entries(self.row_of[3 * rep_tri[:, None] + np.arange(3)], 1.0, sizes)
         self._add_columns(
             KIND_TRIANGLE,
-            new_tri,
-            self.costs.triangle[new_tri],
-            lower,
+            rep_tri,
+            sizes * self.costs.triangle[rep_tri],
+            self.is_fixed[rep_tri].astype(np.float64),
             np.ones(n),
-            np.arange(0, 3 * n, 3),
-            self.row_of[new_flags],
-            np.ones(3 * n),
+            starts,
+            index,
+            values,
         )
-        # Every quadrangle between region triangles joins the master (once: from the new flag, or the
-        # smaller flag when both triangles are new).
+        # Every quadrangle between region triangles joins the master, once: from the new flag, or the
+        # smaller flag when both triangles are new; with a group, one member per orbit (its least id as key).
         is_new = np.zeros(len(self.in_region), dtype=bool)
         is_new[new_tri] = True
         inner = []
         for flags, (pairs, partner, cost) in zip(levels, blocks, strict=True):
             own = flags[pairs.source]
             other_flag = np.where(own == pairs.plus_flag, pairs.minus_flag, pairs.plus_flag)
-            inside = self.in_region[partner] & (~is_new[partner] | (own < other_flag))
+            if self.orbits is None:
+                inside = self.in_region[partner] & (~is_new[partner] | (own < other_flag))
+            else:
+                inside = self.in_region[partner]
             if inside.any():
                 inner.append((cost[inside], pairs.plus_flag[inside], pairs.minus_flag[inside], pairs.ids[inside]))
+            # Candidate lists: one per row, from its representative flag.
+            is_row_flag = self.row_flag.data[self.row_of[flags]] == flags
+            if not is_row_flag.all():
+                keep = is_row_flag[pairs.source]
+                renumber = np.cumsum(is_row_flag) - 1
+                pairs = dataclasses.replace(pairs.take(keep), source=renumber[pairs.source[keep]])
+                flags, partner, cost = flags[is_row_flag], partner[keep], cost[keep]
             self.candidates.fill(self.row_of[flags], pairs, partner, cost, self.in_region)
-        rows_new = self.row_of[new_flags]
+        rows_new = first_row + np.arange(n_rows)
         # Old rows whose cheapest outside partner just joined move on to the next one.
         head = self.frontier_tri.data[:first_row]
         affected = np.flatnonzero((head >= 0) & is_new[np.maximum(head, 0)])
@@ -197,8 +256,23 @@ class RelaxedMaster:
         # Frontier costs only rise, so pooled quadrangles may stop being dominated: offer them again.
         self._release_pool()
         if inner:
-            self._offer_quadrangles(*(np.concatenate(parts) for parts in zip(*inner, strict=True)))
-        return n
+            cost, plus_flag, minus_flag, ids = (np.concatenate(parts) for parts in zip(*inner, strict=True))
+            if self.orbits is None:
+                sizes = np.ones(len(ids), dtype=np.int64)
+            else:
+                q = self.fans.quadrangles(ids)
+                block = PairBlock(q.edge, q.plus, q.minus, plus_flag, minus_flag, ids, np.arange(len(ids)))
+                key, sizes = self.orbits.quadrangle_orbits(block, cost)
+                first = np.unique(key, return_index=True)[1]
+                cost, plus_flag, minus_flag, ids, sizes = (
+                    cost[first],
+                    plus_flag[first],
+                    minus_flag[first],
+                    ids[first],
+                    sizes[first],
+                )
+            self._offer_quadrangles(cost, plus_flag, minus_flag, ids, sizes)
+        return len(new_tri)
 
     def grow(self, rows: np.ndarray) -> int:
         """The surface leaves the region at ``rows``: bring in the cheapest outside triangles behind them.
@@ -225,23 +299,24 @@ class RelaxedMaster:
         bound = self.frontier_cost.data[self.row_of[plus_flag]] + self.frontier_cost.data[self.row_of[minus_flag]]
         return cost >= bound
 
-    def _offer_quadrangles(self, cost, plus_flag, minus_flag, ids) -> None:
+    def _offer_quadrangles(self, cost, plus_flag, minus_flag, ids, sizes) -> None:
         dominated = self._dominated(cost, plus_flag, minus_flag)
         keep = ~dominated
         if keep.any():
-            self._add_quadrangles(cost[keep], plus_flag[keep], minus_flag[keep], ids[keep])
+            self._add_quadrangles(cost[keep], plus_flag[keep], minus_flag[keep], ids[keep], sizes[keep])
         if dominated.any():
             self.pool_cost.extend(cost[dominated])
             self.pool_plus.extend(plus_flag[dominated])
             self.pool_minus.extend(minus_flag[dominated])
             self.pool_ids.extend(ids[dominated])
+            self.pool_size.extend(sizes[dominated])
             self.pool_alive.extend(np.ones(int(dominated.sum()), dtype=bool))
 
     def _take_from_pool(self, take: np.ndarray) -> None:
         """Move pooled quadrangles (positions ``take``) into the master."""
         if len(take):
             self.pool_alive.data[take] = False
-            pool = (self.pool_cost, self.pool_plus, self.pool_minus, self.pool_ids)
+            pool = (self.pool_cost, self.pool_plus, self.pool_minus, self.pool_ids, self.pool_size)
             self._add_quadrangles(*(part.data[take] for part in pool))
 
     def _release_pool(self) -> None:
@@ -295,10 +370,17 @@ class RelaxedMaster:
         return rows[x[cols[rows]] > tolerance]
 
     def full_duals(self, y: np.ndarray) -> np.ndarray:
-        """The master's duals ``y`` on the region's flags, the extension on every other flag.
+        """The master's duals ``y`` on the region's flags (spread over each row's orbit: ``y_R / |R|``), the
+        extension on every other flag.
 
         ``y`` may come from an earlier round (rows are only appended): the rows added since take the extension.
         """
         full = np.repeat(self.extension, 3)
-        full[self.row_flag.view[: len(y)]] = y
+        if self.orbits is None:
+            full[self.row_flag.view[: len(y)]] = y
+            return full
+        flags = np.flatnonzero(self.row_of >= 0)
+        rows = self.row_of[flags]
+        known = rows < len(y)
+        full[flags[known]] = np.asarray(y)[rows[known]] / self.row_size.data[rows[known]]
         return full

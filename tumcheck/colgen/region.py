@@ -78,13 +78,16 @@ def check_growth(flat_depth: int, partners_per_leak: int) -> None:
 
 
 def flat_closure(
-    fans: EdgeFans, costs: QuadrangleCosts, in_region: np.ndarray, triangles, flat_depth: int
+    fans: EdgeFans, costs: QuadrangleCosts, in_region: np.ndarray, triangles, flat_depth: int, orbits=None
 ) -> tuple[np.ndarray, list[np.ndarray], list[tuple[PairBlock, np.ndarray, np.ndarray]]]:
     """``triangles`` outside the region and the outside triangles reached from them by up to ``flat_depth``
     flat continuations (quadrangles of weight ``<= 0``).
 
     Returns the sorted new triangles, and per level the flags enumerated and their partners
     ``(pairs, partner triangle, weight)``, which the master reuses for its columns and candidate lists.
+    With ``orbits`` (:class:`~tumcheck.colgen.orbits.MasterOrbits`; ``triangles`` closed under the group)
+    each level is closed under the group and only its orbit representatives' flags are enumerated: the
+    other members' partners are their images.
     """
     batch = np.unique(np.asarray(triangles, dtype=np.int64))
     batch = batch[~in_region[batch]]
@@ -95,7 +98,8 @@ def flat_closure(
     is_member = np.zeros(len(in_region), dtype=bool)
     for depth in range(flat_depth + 1):
         is_member[batch] = True
-        flags = (3 * batch[:, None] + np.arange(3)).ravel()
+        enumerated = batch if orbits is None else batch[orbits.is_representative(batch)]
+        flags = (3 * enumerated[:, None] + np.arange(3)).ravel()
         pairs = fans.partners(flags)
         cost = costs.pair_costs(pairs)
         plus_role = fans.flag_positions(flags)[1][pairs.source]
@@ -106,6 +110,9 @@ def flat_closure(
             break
         flat = partner[(cost <= 0.0) & ~in_region[partner] & ~is_member[partner]]
         batch = np.unique(flat)
+        if orbits is not None and len(batch):
+            batch = orbits.close(batch)
+            batch = batch[~is_member[batch]]
         if not len(batch):
             break
     return np.flatnonzero(is_member), levels, blocks

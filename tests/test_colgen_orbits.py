@@ -1,0 +1,115 @@
+"""Column generation on the orbits of an instance's lattice symmetries (tumcheck.colgen.orbits) against the plain master."""
+
+import numpy as np
+import pytest
+
+from tumcheck.boundary import parse_boundary, rhs_d
+from tumcheck.colgen import EdgeFans, QuadrangleCosts, solve_colgen
+from tumcheck.colgen.orbits import MasterOrbits, SymmetryBroken, instance_group
+from tumcheck.lattice import SIDE_VERTICES, TriangleSpace
+from tumcheck.optimality import optimality_certificate, verify_optimality_certificate
+from tumcheck.symmetry import _flag_map, _triangle_map, lattice_maps
+
+SYMMETRIC = [
+    ((4, 4, 2), 5, "rect:4x4", "up", "willmore"),
+    ((4, 4, 2), 5, "circle:2", "up", "willmore"),
+    ((4, 4, 2), 5, "rect:4x4", "inward", "willmore+area"),
+    ((2, 2, 2), 3, "circle:1", "up", "willmore"),
+]
+
+
+@pytest.mark.parametrize("shape, max_edge_sq, spec, conormal, energy", SYMMETRIC)
+def test_the_orbit_master_proves_the_plain_masters_optimum_with_a_vertex(shape, max_edge_sq, spec, conormal, energy):
+    space = TriangleSpace(shape, max_edge_sq)
+    boundary = parse_boundary(space, spec, conormal)
+    plain = solve_colgen(space, boundary, energy, symmetry=False)
+    mine = solve_colgen(space, boundary, energy)
+    assert plain.details["symmetries"] == [] and mine.details["symmetries"]
+    assert plain.status == mine.status == "optimal"
+    assert mine.objective == pytest.approx(plain.objective, rel=1e-9, abs=1e-9)
+    assert mine.integrality.vertex_proved and mine.integrality.feasible
+    final = mine.details["final_pricing"]
+    assert final["min_reduced_cost"] >= -1e-9
+    assert final["lagrangian_bound"] == pytest.approx(mine.objective, rel=1e-9, abs=1e-9)
+    # one column per orbit: the master is smaller than the plain one, the restricted model holds whole orbits
+    assert mine.details["master_orbit_columns"] < plain.details["master_orbit_columns"]
+    ids = mine.details["quadrangle_ids"]
+    assert np.all(np.diff(ids) > 0) and mine.model.n_cols == space.n_oriented + len(ids)
+    orbits = MasterOrbits(EdgeFans(space), QuadrangleCosts(EdgeFans(space), energy), _elements(space, boundary))
+    assert np.array_equal(orbits.spread_quadrangles(ids, np.zeros(len(ids)))[0], ids)
+    # The certificate checks it like any column generation answer, exactly.
+    cert_spec = {"shape": list(shape), "max_edge_sq": max_edge_sq, "boundary": spec, "conormal": conormal}
+    cert_spec.update(energy=energy, method="colgen", quadrangle_ids=ids.tolist())
+    check = verify_optimality_certificate(optimality_certificate(mine, cert_spec))
+    assert check.ok and check.optimal
+
+
+def _elements(space, boundary):
+    costs = QuadrangleCosts(EdgeFans(space))
+    return instance_group(space, rhs_d(boundary), boundary.fixed_triangles, costs.triangle, {})[0]
+
+
+def test_an_instance_without_symmetry_runs_the_plain_master():
+    space = TriangleSpace((3, 3, 1), 5)
+    boundary = parse_boundary(space, "rect:2x2", "up")  # in a corner of the box: no map keeps it
+    assert _elements(space, boundary) == []
+    mine = solve_colgen(space, boundary)
+    plain = solve_colgen(space, boundary, symmetry=False)
+    assert mine.details["symmetries"] == []
+    assert mine.objective == plain.objective
+    assert mine.details["master_orbit_columns"] == plain.details["master_orbit_columns"]
+
+
+def test_an_explicit_cost_vector_is_not_assumed_symmetric():
+    space = TriangleSpace((2, 2, 2), 3)
+    boundary = parse_boundary(space, "circle:1", "up")
+    model_cost = np.random.default_rng(1).uniform(0, 1, space.n_oriented + EdgeFans(space).n_quadrangles)
+    result = solve_colgen(space, boundary, cost=model_cost)
+    assert result.status == "optimal" and result.details["symmetries"] == []
+
+
+def test_a_map_that_fails_on_a_quadrangle_restarts_without_the_group(monkeypatch):
+    space = TriangleSpace((4, 4, 2), 5)
+    boundary = parse_boundary(space, "rect:4x4", "up")
+    plain = solve_colgen(space, boundary, symmetry=False)
+
+    def broken(self, block, cost):
+        raise SymmetryBroken("rotate 90", "a quadrangle's cost is not invariant")
+
+    monkeypatch.setattr(MasterOrbits, "quadrangle_orbits", broken)
+    result = solve_colgen(space, boundary)
+    assert result.status == "optimal" and result.objective == plain.objective
+    assert result.details["symmetries"] == []
+    assert result.details["symmetry_dropped"] == "rotate 90: a quadrangle's cost is not invariant"
+
+
+def test_the_group_of_the_hemisphere_is_its_rotations_and_the_reflections_fail_on_the_boundary():
+    space = TriangleSpace((4, 4, 2), 5)
+    boundary = parse_boundary(space, "circle:2", "up")
+    costs = QuadrangleCosts(EdgeFans(space))
+    elements, rejected = instance_group(space, rhs_d(boundary), boundary.fixed_triangles, costs.triangle, {})
+    assert [e.name for e in elements] == ["rotate 90", "rotate 180", "rotate 270"]
+    assert [e.checked for e in elements] == [True, False, False]  # the others are compositions
+    assert set(rejected.values()) == {"the right-hand side is not invariant"}
+    # the composed maps are the compositions
+    r90, r180, r270 = (e.flag_map for e in elements)
+    assert np.array_equal(r90[r90], r180) and np.array_equal(r90[r180], r270)
+    orbits = MasterOrbits(EdgeFans(space), costs, elements)
+    rep, size = orbits.flag_orbits(np.arange(3 * space.n_oriented))
+    assert np.all(rep <= np.arange(3 * space.n_oriented)) and set(np.unique(size).tolist()) <= {1, 2, 4}
+    assert np.bincount(rep)[np.unique(rep)].tolist() == size[np.unique(rep)].tolist()
+
+
+@pytest.mark.parametrize("shape", [(2, 2, 1), (3, 3, 2)])
+def test_flag_maps_send_each_flag_to_the_image_triangles_side_on_the_image_edge(shape):
+    space = TriangleSpace(shape, 5)
+    flags = np.arange(3 * space.n_oriented)
+    corners = space.triangles[flags // 6]
+    for name, point_map in lattice_maps(space).items():
+        triangle_map = _triangle_map(space, point_map, name.startswith("mirror"))
+        image = _flag_map(space, point_map, triangle_map)
+        assert np.array_equal(image // 3, triangle_map[flags // 3])
+        ends = np.sort(point_map[np.take_along_axis(corners, SIDE_VERTICES[flags % 3], axis=1)], axis=1)
+        image_ends = np.sort(np.take_along_axis(space.triangles[image // 6], SIDE_VERTICES[image % 3], axis=1), axis=1)
+        assert np.array_equal(ends, image_ends), name
+        assert np.array_equal(_flag_map(space, point_map, triangle_map, flags[::7]), image[::7])
