@@ -187,9 +187,11 @@ def lattice_maps(space: TriangleSpace) -> dict[str, np.ndarray]:
     return maps
 
 
-def _triangle_map(space: TriangleSpace, point_map: np.ndarray, reverse: bool) -> np.ndarray:
-    """Oriented triangle id -> image id (``-1`` where the image is not in the dictionary)."""
-    vertices = point_map[space.oriented_vertices()]
+def _triangle_map(
+    space: TriangleSpace, point_map: np.ndarray, reverse: bool, oriented: np.ndarray | None = None
+) -> np.ndarray:
+    """Oriented triangle id -> image id (``-1`` where the image is not in the dictionary), for all or ``oriented``."""
+    vertices = point_map[space.oriented_vertices(oriented)]
     if reverse:
         vertices = vertices[:, [0, 2, 1]]
     ordered = np.sort(vertices, axis=1)

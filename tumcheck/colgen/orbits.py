@@ -109,16 +109,23 @@ def instance_group(
             if name in dropped:
                 rejected[name] = dropped[name]
                 continue
-            triangle_map = _triangle_map(space, point_map, reverse)
-            if (triangle_map < 0).any():
+            # The boundary's triangles alone first: most maps fail there.
+            near = np.unique(np.concatenate([boundary_flags // 3, fixed]))
+            near_map = np.full(space.n_oriented, -1, dtype=np.int64)
+            near_map[near] = _triangle_map(space, point_map, reverse, near)
+            if (near_map[near] < 0).any():
                 rejected[name] = "a triangle's image is not in the dictionary"
                 continue
-            image = _flag_map(space, point_map, triangle_map, boundary_flags)
+            image = _flag_map(space, point_map, near_map, boundary_flags)
             if not np.array_equal(rhs[image], rhs[boundary_flags]):
                 rejected[name] = "the right-hand side is not invariant"
                 continue
-            if not np.array_equal(np.sort(triangle_map[fixed]), fixed_sorted):
+            if not np.array_equal(np.sort(near_map[fixed]), fixed_sorted):
                 rejected[name] = "the fixed triangles are not invariant"
+                continue
+            triangle_map = _triangle_map(space, point_map, reverse)
+            if (triangle_map < 0).any():
+                rejected[name] = "a triangle's image is not in the dictionary"
                 continue
             if not np.array_equal(triangle_cost[triangle_map], triangle_cost):
                 rejected[name] = "a triangle's cost is not invariant"
