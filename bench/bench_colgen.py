@@ -33,6 +33,7 @@ Usage::
     python bench/bench_colgen.py --beyond-memory   # the two out-of-memory instances (colgen only)
     python bench/bench_colgen.py --beyond-memory 1.6e9 --extension zero   # the first, duals 0 outside
     python bench/bench_colgen.py --growth-sweep    # colgen alone: six growth settings on five instances
+    python bench/bench_colgen.py --no-symmetry     # colgen's plain master instead of its orbit master
 """
 
 from __future__ import annotations
@@ -122,6 +123,7 @@ def run_colgen(
     flat_depth=6,
     partners_per_leak=2,
     extension="area",
+    symmetry=True,
 ) -> dict:
     from tumcheck.boundary import parse_boundary
     from tumcheck.colgen import full_d_bytes, solve_colgen
@@ -138,6 +140,7 @@ def run_colgen(
         flat_depth=flat_depth,
         partners_per_leak=partners_per_leak,
         extension=extension,
+        symmetry=symmetry,
     )
     total = time.perf_counter() - start
     details = result.details
@@ -159,6 +162,8 @@ def run_colgen(
         "peak_gb": _peak_gb(),
         "rounds": details["rounds"],
         "region": details["region_triangles"],
+        "symmetries": details.get("symmetries", []),
+        "master_columns": details.get("master_orbit_columns"),
         "generated": details["generated_quadrangles"],
         "dominated": details.get("dominated_quadrangles"),
         "min_reduced_cost": final.get("min_reduced_cost"),
@@ -227,10 +232,12 @@ def compare(
     statistic="median",
     clp=True,
     extension="area",
+    symmetry=True,
 ) -> dict:
     print(
         f"\ninstance: shape {tuple(shape)}, max_edge_sq {max_edge_sq}, {boundary} (conormal {conormal}), {energy}; "
-        f"colgen flat_depth {growth[0]}, partners_per_leak {growth[1]}, extension {extension}"
+        f"colgen flat_depth {growth[0]}, partners_per_leak {growth[1]}, extension {extension}, "
+        f"symmetry {'on' if symmetry else 'off'}"
     )
     print(f"  machine: {machine_load()}")
     colgen = best_of(
@@ -247,6 +254,7 @@ def compare(
             energy,
             *growth,
             extension,
+            symmetry,
             timeout=timeout,
         ),
         statistic,
@@ -256,7 +264,9 @@ def compare(
         print(f"  {colgen['statistic']}: totals {colgen['repeats_total']} s, CPU {colgen['repeats_cpu']} s")
     if "solver" in colgen:
         print(
-            f"  colgen: {colgen['rounds']} rounds, region {colgen['region']} triangles, {colgen['generated']} "
+            f"  colgen: {colgen['rounds']} rounds, region {colgen['region']} triangles, master "
+            f"{colgen['master_columns']} columns on the orbits of {len(colgen['symmetries']) + 1} maps "
+            f"({', '.join(colgen['symmetries']) or 'identity alone'}), {colgen['generated']} "
             f"quadrangles generated ({colgen['dominated']} more left out as dominated); "
             f"final pricing ({final_pricing}) {colgen['final_pricing_s']:.3f} s, "
             f"min reduced cost {colgen['min_reduced_cost']:.3g}, Lagrangian bound {colgen['lagrangian_bound']:.12g}"
@@ -441,6 +451,9 @@ def main(argv=None) -> int:
         help="only this instance, e.g. 8,8,2:9:rect:8x8:up (instead of the default one)",
     )
     parser.add_argument("--no-clp", action="store_true", help="leave CLP out (HiGHS alone as the peer)")
+    parser.add_argument(
+        "--no-symmetry", action="store_true", help="colgen's plain master (symmetry=False), not its orbit master"
+    )
     args = parser.parse_args(argv)
     growth = (args.flat_depth, args.partners_per_leak)
     report: dict = {"growth": list(growth)}
@@ -485,6 +498,7 @@ def main(argv=None) -> int:
             "statistic": args.statistic,
             "clp": not args.no_clp,
             "extension": args.extension,
+            "symmetry": not args.no_symmetry,
         }
         instance = DEFAULT
         if args.instance:

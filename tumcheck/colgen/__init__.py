@@ -16,6 +16,7 @@ The subpackage, one module per part:
 * :mod:`~tumcheck.colgen.pricing` -- reduced costs over the whole dictionary (:func:`price_dictionary`);
 * :mod:`~tumcheck.colgen.master` -- the relaxed master in HiGHS;
 * :mod:`~tumcheck.colgen.region` -- how the region grows at a leak;
+* :mod:`~tumcheck.colgen.orbits` -- the instance's lattice symmetries, on whose orbits the master is solved;
 * :mod:`~tumcheck.colgen.certificates` -- the restricted model the answer lives on;
 * :mod:`~tumcheck.colgen.lp` -- the loop and its stopping proof (:func:`solve_colgen`);
 * :mod:`~tumcheck.colgen.cuts` -- {0, 1/2}-cuts (:class:`ParityCut`, :func:`zero_half_cuts`);
@@ -125,6 +126,23 @@ the generated quadrangle columns): it is a vertex of that model, the face of
 the full polytope where the other columns are 0, hence a vertex of the full
 polytope; :func:`tumcheck.solve.check_integrality` proves it exactly, as on
 the HiGHS path.
+
+Symmetric instances
+-------------------
+When the boundary, the fixed triangles and the costs are invariant under
+lattice maps of the box (the rotations of a centred square or circle; the
+reflections fail on the conormal triangles, which lean along the curve), the
+region is kept invariant and the master is solved as its orbit LP
+(:mod:`~tumcheck.colgen.orbits`, ``symmetry=True``, the default): about a
+quarter of the rows and columns under the four rotations.  The final pricing
+uses the master's dual spread over each orbit, which is a dual of the whole
+master, so the proof above is unchanged.  The symmetric optimum averages
+optimal vertices; the answer is a vertex of the LP on its support (a 0/1 point
+of the optimal face as cheap when that vertex is fractional), proven as
+above.  On ``(8, 8, 2)`` with the square ``rect:8x8`` the master is 59,866
+columns against 243,286, and column generation takes 1.06 s against 4.4 s
+(README, performance table).  An instance without symmetry runs the plain
+master; detecting that costs about 10 ms.
 
 Example
 -------
