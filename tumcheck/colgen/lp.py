@@ -349,7 +349,14 @@ def _solve(setup: dict[str, Any], orbits: MasterOrbits | None, spent: float = 0.
         bound = final.lagrangian_bound
         result.message = (result.message if orbits is not None and vertex is None else "") + (
             f"optimal: {rounds} rounds, region of {details['region_triangles']} triangles, {len(ids)} of "
-            f"{fans.n_quadrangles} quadrangles generated; final pricing ({final.mode}) over the whole dictionary "
+            f"{fans.n_quadrangles} quadrangles generated"
+            + (
+                ""
+                if orbits is None
+                else f" (master on the orbits of {orbits.order} lattice maps: {details['master_orbit_columns']} "
+                "columns)"
+            )
+            + f"; final pricing ({final.mode}) over the whole dictionary "
             f"({final.priced} quadrangles priced, {final.bounded} certified by their edge's bound): "
             f"min reduced cost {final.min_reduced_cost:.3g} >= -{pricing_tolerance:g}, Lagrangian bound "
             f"{bound:.12g} (objective - bound = {result.objective - bound:.3g})"
