@@ -1,4 +1,4 @@
-"""Column generation on the orbits of an instance's lattice symmetries (tumcheck.colgen.orbits) against the plain master."""
+"""Column generation on the orbits of lattice symmetries (tumcheck.colgen.orbits) against the plain master."""
 
 import numpy as np
 import pytest
@@ -113,3 +113,16 @@ def test_flag_maps_send_each_flag_to_the_image_triangles_side_on_the_image_edge(
         image_ends = np.sort(np.take_along_axis(space.triangles[image // 6], SIDE_VERTICES[image % 3], axis=1), axis=1)
         assert np.array_equal(ends, image_ends), name
         assert np.array_equal(_flag_map(space, point_map, triangle_map, flags[::7]), image[::7])
+
+
+def test_the_cli_runs_the_plain_master_on_request_and_refuses_the_option_elsewhere(capsys):
+    from tumcheck.cli import main
+
+    argv = ["solve", "--shape", "4", "4", "2", "--max-edge-sq", "5", "--boundary", "circle:2", "--conormal", "up"]
+    assert main([*argv, "--method", "colgen", "--no-gap", "--quiet"]) == 0
+    assert "master on the orbits of 4 lattice maps" in capsys.readouterr().out
+    assert main([*argv, "--method", "colgen", "--no-gap", "--quiet", "--no-symmetry"]) == 0
+    out = capsys.readouterr().out
+    assert "status: optimal" in out and "master on the orbits" not in out
+    assert main([*argv, "--no-symmetry"]) == 2
+    assert "--no-symmetry steers column generation: use it with --method colgen" in capsys.readouterr().err

@@ -80,6 +80,11 @@ def _add_solve(sub) -> None:
         help="colgen: at each leak (see --flat-depth), add the N cheapest outside triangles on the leaking edge, "
         "1-8 (default 2; 4 with --flat-depth 0)",
     )
+    p.add_argument(
+        "--no-symmetry",
+        action="store_true",
+        help="colgen: the plain master, not the master on the orbits of the instance's lattice symmetries",
+    )
     p.add_argument("--time-limit", type=float, metavar="S", help="seconds for the whole run (build + solves)")
     _add_memory_option(p)
     p.add_argument("--no-gap", action="store_true", help="do not solve the ILP when the LP optimum is fractional")
@@ -139,11 +144,15 @@ def _run_solve(args) -> int:
     energy = "area" if args.formulation == "B" else args.energy
     growth = {
         name: value
-        for name, value in (("flat_depth", args.flat_depth), ("partners_per_leak", args.partners_per_leak))
+        for name, value in (
+            ("flat_depth", args.flat_depth),
+            ("partners_per_leak", args.partners_per_leak),
+            ("symmetry", False if args.no_symmetry else None),
+        )
         if value is not None
     }
     if growth and args.method != "colgen":
-        option = "--" + next(iter(growth)).replace("_", "-")
+        option = {"symmetry": "--no-symmetry"}.get(next(iter(growth)), "--" + next(iter(growth)).replace("_", "-"))
         raise InputError(f"{option} steers column generation: use it with --method colgen")
     if args.flat_depth is not None and args.flat_depth < 0:
         raise InputError(f"--flat-depth {args.flat_depth}: must be 0 or more")

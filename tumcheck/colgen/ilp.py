@@ -123,6 +123,7 @@ def solve_ilp_colgen(
     flat_depth: int = 6,
     partners_per_leak: int = 2,
     extension: Literal["area", "zero"] = "area",
+    symmetry: bool = True,
 ) -> ColumnGenerationResult:
     """The ILP (8): LP by :func:`solve_colgen`, reduced-cost fixing, root {0, 1/2}-cuts, HiGHS branch and cut.
 
@@ -151,7 +152,7 @@ def solve_ilp_colgen(
     and number of cuts per round), ``root_bound``, ``gap_closed`` (the share
     of ``ILP - LP`` closed by the cuts), ``bounds`` (proven lower and upper
     bounds of (8), also when a time limit stops a step) and the times of each step.
-    ``flat_depth`` / ``partners_per_leak`` / ``extension`` go to :func:`solve_colgen`.  Its
+    ``flat_depth`` / ``partners_per_leak`` / ``extension`` / ``symmetry`` go to :func:`solve_colgen`.  Its
     duals are those of step 3: with ``extension="area"`` an outside triangle prices at 0 and
     stays, but a quadrangle leaving the region prices a third of its outside triangle's cost
     higher.
@@ -178,6 +179,7 @@ def solve_ilp_colgen(
         partners_per_leak=partners_per_leak,
         extension=extension,
         fans=fans,
+        symmetry=symmetry,
     )
     timings = {"lp": lp.timings["total"]}
     details: dict[str, Any] = {
