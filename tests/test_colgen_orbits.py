@@ -126,3 +126,16 @@ def test_the_cli_runs_the_plain_master_on_request_and_refuses_the_option_elsewhe
     assert "status: optimal" in out and "master on the orbits" not in out
     assert main([*argv, "--no-symmetry"]) == 2
     assert "--no-symmetry steers column generation: use it with --method colgen" in capsys.readouterr().err
+
+
+def test_a_symmetric_optimum_on_a_tied_face_is_replaced_by_a_0_1_point_as_cheap():
+    """Around the outward unit square the optimal face holds halves and an integral surface; the symmetric
+    optimum averages fractional vertices, so the vertex of its support is fractional: the 0/1 point is found."""
+    space = TriangleSpace((3, 3, 1), 6)
+    boundary = parse_boundary(space, "rect:1x1+1+1@0", "outward")
+    plain = solve_colgen(space, boundary, symmetry=False)
+    mine = solve_colgen(space, boundary)
+    assert "rotate 180" in mine.details["symmetries"]
+    assert "a 0/1 point on the optimal face as cheap as the vertex" in mine.details["vertex"]
+    assert mine.integrality.integral and mine.integrality.vertex_proved
+    assert mine.objective == pytest.approx(plain.objective, rel=1e-12)

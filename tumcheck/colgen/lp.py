@@ -110,8 +110,8 @@ def solve_colgen(
     vertex found on the support of the symmetric optimum, and the proof is
     the same final pricing.  ``details["symmetries"]`` names the maps used
     (``[]`` for none), ``details["master_orbit_columns"]`` counts the master's
-    columns; a map that fails on a quadrangle (``details["symmetry_dropped"]``)
-    makes the run start again without the group.
+    columns, ``details["vertex"]`` how the vertex was found; a map that fails on a quadrangle
+    (``details["symmetry_dropped"]``) makes the run start again without the group.
     """
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
@@ -336,6 +336,7 @@ def _solve(setup: dict[str, Any], orbits: MasterOrbits | None, spent: float = 0.
             x[: space.n_oriented] = orbits.spread_triangles(ref[tri_cols], x_master[tri_cols], space.n_oriented)
             x[space.n_oriented :] = quad_values
             vertex, vertex_message = vertex_on_support(model, x, pricing_tolerance, duals)
+            details["vertex"] = vertex_message
             if vertex is not None:
                 x = vertex
             else:

@@ -47,8 +47,8 @@ import numpy as np
 from tumcheck.colgen.costs import QuadrangleCosts
 from tumcheck.colgen.fans import EdgeFans, PairBlock
 from tumcheck.lattice import TriangleSpace
-from tumcheck.solve import Model, new_highs
-from tumcheck.symmetry import _closure, _flag_map, _triangle_map, lattice_maps
+from tumcheck.solve import Model
+from tumcheck.symmetry import _closure, _flag_map, _run, _triangle_map, lattice_maps
 
 __all__ = ["GroupElement", "instance_group", "image_pairs", "MasterOrbits", "SymmetryBroken", "vertex_on_support"]
 
@@ -230,38 +230,36 @@ class MasterOrbits:
 
 
 def _solve_on(model: Model, columns: np.ndarray, integral: bool, time_limit: float | None):
-    """HiGHS on ``model`` with every column outside ``columns`` at 0: (status message, values on ``columns``)."""
-    from tumcheck.solve.highs import _status
+    """HiGHS on ``model`` with every column outside ``columns`` at 0: (status message, values on ``columns``).
 
+    The LP by the dual simplex (:func:`tumcheck.symmetry._run`), then, with ``integral``, branch and cut
+    from it.
+    """
     A = model.matrix.matrix.tocsc()[:, columns]
     rows = np.flatnonzero(np.diff(A.tocsr().indptr))
     A = A.tocsr()[rows].tocsc()
-    highs = new_highs(False, time_limit)
     rhs = model.rhs[rows].astype(np.float64)
-    empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
-    highs.addRows(len(rows), rhs, rhs, 0, empty_i, empty_i, empty_f)
-    highs.addCols(
-        len(columns),
-        model.cost[columns].astype(np.float64),
-        model.lower[columns].astype(np.float64),
-        model.upper[columns].astype(np.float64),
-        int(A.nnz),
-        A.indptr[:-1].astype(np.int32),
-        A.indices.astype(np.int32),
-        A.data.astype(np.float64),
+    status, message, _, x, _, _, highs = _run(
+        A,
+        rhs,
+        model.cost[columns],
+        model.lower[columns],
+        model.upper[columns],
+        time_limit=time_limit,
+        verbose=False,
+        label="",
+        progress=False,
     )
-    if integral:
-        highs.changeColsIntegrality(
-            len(columns), np.arange(len(columns), dtype=np.int32), np.ones(len(columns), np.uint8)
-        )
-        highs.setOptionValue("mip_rel_gap", 0.0)
-    else:
-        for option, value in (("presolve", "off"), ("solver", "simplex"), ("simplex_strategy", 1)):
-            highs.setOptionValue(option, value)
+    if not integral:
+        return message, x if status == "optimal" else None
+    n = len(columns)
+    highs.changeColsIntegrality(n, np.arange(n, dtype=np.int32), np.ones(n, np.uint8))
+    highs.setOptionValue("mip_rel_gap", 0.0)
     highs.run()
-    status, message = _status(highs)
-    found = int(highs.getInfo().primal_solution_status) == 2 and (integral or status == "optimal")
-    return message, np.asarray(highs.getSolution().col_value) if found else None
+    found = int(highs.getInfo().primal_solution_status) == 2
+    return highs.modelStatusToString(highs.getModelStatus()), np.asarray(
+        highs.getSolution().col_value
+    ) if found else None
 
 
 def vertex_on_support(
