@@ -123,7 +123,6 @@ def solve_colgen(
     from tumcheck.boundary import rhs_d
 
     start = time.perf_counter()
-    timings: dict[str, float] = {}
     fans = EdgeFans(space, drop_flat_folds) if fans is None else fans
     costs = QuadrangleCosts(fans, energy, cost=cost, area_weight=area_weight)
     rhs = rhs_d(boundary)
@@ -132,28 +131,59 @@ def solve_colgen(
     if symmetry and cost is None:
         elements, _ = instance_group(space, rhs, fixed, costs.triangle, {})
         orbits = MasterOrbits(fans, costs, elements) if elements else None
+    run = dict(
+        space=space,
+        boundary=boundary,
+        fans=fans,
+        costs=costs,
+        rhs=rhs,
+        fixed=fixed,
+        extension=extension,
+        flat_depth=flat_depth,
+        partners_per_leak=partners_per_leak,
+        time_limit=time_limit,
+        max_rounds=max_rounds,
+        progress=progress,
+        tol=tol,
+        pricing_tolerance=pricing_tolerance,
+        final_pricing=final_pricing,
+        block_pairs=block_pairs,
+        start=start,
+    )
     if orbits is not None:
         try:
-            return _solve(locals(), orbits)
+            return _solve(orbits=orbits, **run)
         except SymmetryBroken as broken:
-            result = _solve(locals(), None, time.perf_counter() - start)
+            # The time limit counts from ``start``: the retry gets what is left of it.
+            result = _solve(orbits=None, **run)
             result.details["symmetry_dropped"] = str(broken)
             return result
-    return _solve(locals(), None)
+    return _solve(orbits=None, **run)
 
 
-def _solve(setup: dict[str, Any], orbits: MasterOrbits | None, spent: float = 0.0) -> ColumnGenerationResult:
-    """The loop of :func:`solve_colgen` on its validated arguments and data (``setup``: its locals)."""
-    space, boundary, fans, costs, rhs, fixed = (
-        setup[k] for k in ("space", "boundary", "fans", "costs", "rhs", "fixed")
-    )
-    extension, flat_depth, partners_per_leak = setup["extension"], setup["flat_depth"], setup["partners_per_leak"]
-    time_limit, max_rounds, progress = setup["time_limit"], setup["max_rounds"], setup["progress"]
-    tol, pricing_tolerance, final_pricing = setup["tol"], setup["pricing_tolerance"], setup["final_pricing"]
-    block_pairs, timings = setup["block_pairs"], dict(setup["timings"])
-    start = setup["start"]
-    if time_limit is not None:
-        time_limit = time_limit - spent
+def _solve(
+    *,
+    space: TriangleSpace,
+    boundary,
+    fans: EdgeFans,
+    costs: QuadrangleCosts,
+    rhs: np.ndarray,
+    fixed: np.ndarray,
+    extension: str,
+    flat_depth: int,
+    partners_per_leak: int,
+    time_limit: float | None,
+    max_rounds: int | None,
+    progress: bool,
+    tol: float,
+    pricing_tolerance: float,
+    final_pricing: str,
+    block_pairs: int,
+    start: float,
+    orbits: MasterOrbits | None,
+) -> ColumnGenerationResult:
+    """The loop of :func:`solve_colgen` on its validated arguments and data (``start``: when the call began)."""
+    timings: dict[str, float] = {}
     # A negative triangle cost gets no share: the extension stays feasible for the outside columns.
     outside = np.maximum(costs.triangle, 0.0) / 3.0 if extension == "area" else None
     master = RelaxedMaster(fans, costs, rhs, fixed, flat_depth, partners_per_leak, outside, orbits)
