@@ -29,10 +29,10 @@ Usage::
     python bench/bench_colgen.py --repeats 5 --instance 8,8,2:9:rect:8x8:up --no-clp   # one instance, HiGHS alone
     python bench/bench_colgen.py --ladder --ilp    # plus the ladder and the ILP comparison (long)
     python bench/bench_colgen.py --scaled          # plus box and square growing together (about 8 minutes)
-    python bench/bench_colgen.py --box --flat-depth 0 --partners-per-leak 4   # the 4 x 4 square in boxes up to (8,8,2)
+    python bench/bench_colgen.py --box            # the 4 x 4 square in boxes up to (8,8,2)
     python bench/bench_colgen.py --beyond-memory   # the two out-of-memory instances (colgen only)
     python bench/bench_colgen.py --beyond-memory 1.6e9 --extension zero   # the first, duals 0 outside
-    python bench/bench_colgen.py --growth-sweep    # colgen alone: six growth settings on five instances
+    python bench/bench_colgen.py --growth-sweep    # colgen alone: eight growth settings on seven instances
     python bench/bench_colgen.py --no-symmetry     # colgen's plain master instead of its orbit master
 """
 
@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import resource
 import sys
 import time
@@ -49,6 +50,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_solve import in_fresh_process, run_clp, run_highs  # noqa: E402
 
+from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK  # noqa: E402
+
 DEFAULT = ((4, 4, 2), 9, "rect:4x4", "up")
 LADDER = [
     ((4, 4, 2), 12, "rect:4x4", "up"),
@@ -57,7 +60,7 @@ LADDER = [
     ((5, 5, 2), 9, "rect:4x4", "up"),
     ((6, 6, 2), 9, "rect:4x4", "up"),
 ]
-# The same square in ever wider boxes (``--box``): with growth (0, 4) the region stops growing with the box.
+# The same square in ever wider boxes (``--box``): with the default growth the region stops growing with the box.
 BOX = [
     ((5, 5, 2), 9, "rect:4x4", "up"),
     ((6, 6, 2), 9, "rect:4x4", "up"),
@@ -74,11 +77,13 @@ SCALED = [
 SWEEP_INSTANCES = [
     DEFAULT,
     ((4, 4, 2), 16, "rect:4x4", "up"),
-    ((5, 5, 2), 9, "rect:4x4", "up"),
+    ((4, 4, 2), 24, "rect:4x4", "up"),
     ((6, 6, 2), 9, "rect:4x4", "up"),
+    ((8, 8, 2), 9, "rect:4x4", "up"),
     ((6, 6, 2), 9, "rect:6x6", "up"),
+    ((8, 8, 2), 9, "rect:8x8", "up"),
 ]
-SWEEP_GROWTHS = [(6, 2), (3, 2), (2, 6), (1, 4), (0, 4), (0, 8)]
+SWEEP_GROWTHS = [(0, 4), (6, 2), (0, 3), (0, 6), (1, 3), (1, 4), (1, 6), (2, 4)]
 # The flat optimum keeps the region small; with conormal "up" the region of a box this tall grows too
 # large (see the module docstring of tumcheck.colgen and the report).
 BEYOND_MEMORY = ((4, 4, 16), 36, "rect:4x4", "inward", "willmore+area")
@@ -120,8 +125,8 @@ def run_colgen(
     final_pricing="exact",
     time_limit=None,
     energy="willmore",
-    flat_depth=6,
-    partners_per_leak=2,
+    flat_depth=DEFAULT_FLAT_DEPTH,
+    partners_per_leak=DEFAULT_PARTNERS_PER_LEAK,
     extension="area",
     symmetry=True,
 ) -> dict:
@@ -361,10 +366,12 @@ def growth_sweep(repeats: int = 1, timeout=None) -> dict:
     best = {i: min(times[(g, i)] for g in SWEEP_GROWTHS) for i in SWEEP_INSTANCES}
     summary = []
     for growth in SWEEP_GROWTHS:
-        slowdown = [times[(growth, i)] / best[i] for i in SWEEP_INSTANCES]
-        wins = sum(1 for i in SWEEP_INSTANCES if times[(growth, i)] == best[i])
-        summary.append({"growth": list(growth), "fastest_on": wins, "worst_slowdown": max(slowdown)})
-        print(f"  {str(growth):<9} fastest on {wins} of {len(SWEEP_INSTANCES)}; at worst {max(slowdown):.2f}x the best")
+        # An instance no setting solved ranks nobody; a setting that failed one is infinitely slower there.
+        slowdown = [times[(growth, i)] / best[i] for i in SWEEP_INSTANCES if math.isfinite(best[i])]
+        wins = sum(1 for i in SWEEP_INSTANCES if math.isfinite(best[i]) and times[(growth, i)] == best[i])
+        worst = max(slowdown, default=math.inf)
+        summary.append({"growth": list(growth), "fastest_on": wins, "worst_slowdown": worst})
+        print(f"  {str(growth):<9} fastest on {wins} of {len(SWEEP_INSTANCES)}; at worst {worst:.2f}x the best")
     return {
         "instances": [list(map(str, i)) for i in SWEEP_INSTANCES],
         "times": {f"{g} {i}": t for (g, i), t in times.items()},
@@ -419,11 +426,21 @@ def main(argv=None) -> int:
     parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
     parser.add_argument("--scaled", action="store_true", help="also a ladder where box and square grow together")
     parser.add_argument("--box", action="store_true", help="also the 4 x 4 square in boxes (5,5,2) to (8,8,2)")
-    parser.add_argument("--flat-depth", type=int, default=6, help="colgen's flat continuation depth (default 6)")
-    parser.add_argument("--partners-per-leak", type=int, default=2, help="colgen's partners per leak (default 2)")
+    parser.add_argument(
+        "--flat-depth",
+        type=int,
+        default=DEFAULT_FLAT_DEPTH,
+        help=f"colgen's flat continuation depth (default {DEFAULT_FLAT_DEPTH})",
+    )
+    parser.add_argument(
+        "--partners-per-leak",
+        type=int,
+        default=DEFAULT_PARTNERS_PER_LEAK,
+        help=f"colgen's partners per leak (default {DEFAULT_PARTNERS_PER_LEAK})",
+    )
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
     parser.add_argument(
-        "--growth-sweep", action="store_true", help="only colgen, under six growth settings on five instances"
+        "--growth-sweep", action="store_true", help="only colgen, under eight growth settings on seven instances"
     )
     parser.add_argument(
         "--beyond-memory",

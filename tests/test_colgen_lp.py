@@ -9,6 +9,8 @@ import pytest
 
 from tumcheck.boundary import parse_boundary, rectangle
 from tumcheck.colgen import (
+    DEFAULT_FLAT_DEPTH,
+    DEFAULT_PARTNERS_PER_LEAK,
     EdgeFans,
     solve_colgen,
     solve_ilp_colgen,
@@ -135,14 +137,32 @@ def test_history_the_master_bound_climbs_to_the_optimum():
 def test_growth_parameters_change_the_path_not_the_optimum_or_its_proof(flat_depth, partners_per_leak):
     space = TriangleSpace((3, 3, 2), 5)
     boundary = parse_boundary(space, "rect:2x2", "up")
-    reference = solve_colgen(space, boundary)
+    reference = solve_colgen(space, boundary, flat_depth=6, partners_per_leak=2)
     mine = solve_colgen(space, boundary, flat_depth=flat_depth, partners_per_leak=partners_per_leak)
     assert mine.status == "optimal"
     assert abs(mine.objective - reference.objective) <= 1e-9 * max(1.0, abs(reference.objective))
     assert mine.details["final_pricing"]["min_reduced_cost"] >= -1e-9
     assert (mine.details["flat_depth"], mine.details["partners_per_leak"]) == (flat_depth, partners_per_leak)
-    if flat_depth == 0:  # no flat continuation: the region grows by the leaks' own partners only
+    if flat_depth == 0:  # no flat continuation: the region grows by the leaks' own partners only, less than with 6
         assert mine.details["region_triangles"] < reference.details["region_triangles"]
+
+
+def test_default_region_stops_growing_with_the_box():
+    """The square in a box wider than it: the default growth's region saturates where (6, 2) follows flat sheets."""
+    regions, optima = {}, []
+    for shape in ((4, 4, 2), (5, 5, 2)):
+        space = TriangleSpace(shape, 5)
+        boundary = parse_boundary(space, "rect:2x2", "up")
+        for growth in ((DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK), (6, 2)):
+            result = solve_colgen(space, boundary, flat_depth=growth[0], partners_per_leak=growth[1])
+            assert result.status == "optimal"
+            regions[shape, growth] = result.details["region_triangles"]
+            optima.append(result.objective)
+    assert max(optima) - min(optima) <= 1e-9 * max(optima)
+    default = (DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK)
+    assert regions[(5, 5, 2), default] <= 1.1 * regions[(4, 4, 2), default]
+    assert regions[(5, 5, 2), (6, 2)] > 1.3 * regions[(4, 4, 2), (6, 2)]
+    assert regions[(5, 5, 2), default] < regions[(5, 5, 2), (6, 2)] / 2
 
 
 # ------------------------------------------------------------- heavy

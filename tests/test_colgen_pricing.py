@@ -73,8 +73,10 @@ def test_exact_pricing_skips_edges_yet_reports_what_the_full_sweep_reports(energ
     exact = price_dictionary(*args, threshold=threshold, mode="exact")
     _same_pricing(exact, full)
     assert exact.priced + exact.bounded == full.priced == fans.n_quadrangles
-    # Below a positive threshold every edge may hold a listed column (its bound is at most 0): nothing is skipped.
-    assert (exact.bounded > 0) == (threshold < 0)
+    # At optimal duals most edges are skipped; with a positive threshold only those whose bound clears it may be
+    # (the full sweep's listing, compared above, is what makes any skip sound).
+    if threshold < 0:
+        assert exact.bounded > 0
     # Both equal the brute-force minimum from D's transpose (fixed triangles sit at their bound and are left out).
     model = build_model(space, boundary, energy)
     reduced = model.cost - model.matrix.matrix.T @ y

@@ -71,14 +71,14 @@ def _add_solve(sub) -> None:
         metavar="N",
         help="colgen: when the restricted LP needs a triangle outside the region built so far (a 'leak': the "
         "boundary's flow of flags escapes through an edge whose other triangles are not in it), also add N steps "
-        "of nearly flat continuation beyond it (default 6; 0 in boxes much wider than the boundary)",
+        "of nearly flat continuation beyond it (default 0)",
     )
     p.add_argument(
         "--partners-per-leak",
         type=int,
         metavar="N",
         help="colgen: at each leak (see --flat-depth), add the N cheapest outside triangles on the leaking edge, "
-        "1-8 (default 2; 4 with --flat-depth 0)",
+        "1-8 (default 4)",
     )
     p.add_argument(
         "--no-symmetry",

@@ -84,17 +84,21 @@ Growth and limits
 The frontier cost ignores what lies behind the outside triangle beyond its
 extension.  With the Willmore energy alone every triangle costs 0, so the
 extension is 0 and a flat continuation costs nothing: a surface can leak into
-a flat sheet for free until the sheet reaches the walls of the box.  So the
-region covers the surface's neighbourhood *and* the flat sheets leaving it:
-it grows slowly with ``max_edge_sq`` (the dictionary grows with ``k_e**2``)
-but quickly with the box.  On the 4 x 4 square with conormal ``up`` it is
-3,959 triangles in ``(4, 4, 2)`` at ``max_edge_sq`` 9 (1.8 million
-quadrangles) and 20,068 in ``(6, 6, 2)``, where HiGHS on the full model is
-only 2.2 times slower; ``flat_depth=0, partners_per_leak=4`` keeps it at
-5,571 there (the README's performance table has both ladders).  With an
-area term the extension prices those leaks: on the beyond-memory space
-``(4, 4, 16)`` at ``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,
-``willmore+area``) the region is 2,548 triangles after 2 rounds, against
+a flat sheet for free.  Growing along flat continuations at each leak
+(``flat_depth`` > 0) therefore follows the flat sheets leaving the surface to
+the walls of the box: on the 4 x 4 square with conormal ``up`` at
+``max_edge_sq`` 9 the region is 20,068 triangles in ``(6, 6, 2)`` and 28,381
+in ``(8, 8, 2)`` with ``flat_depth=6, partners_per_leak=2``.  The default,
+``flat_depth=0, partners_per_leak=4`` (the four cheapest partners of each
+leak and nothing more), keeps it at 5,571 and 5,754: the region reaches two
+or three lattice steps beyond the square and then stops growing with the box.
+It takes more rounds (61 and 64 against 15), each a warm-started dual simplex
+of a master a few times smaller; no setting measured is fastest everywhere,
+and this one is within 1.4x of the fastest on each benchmark instance
+(``bench/bench_colgen.py --growth-sweep``).  With an area term the extension
+prices those leaks: on the beyond-memory space ``(4, 4, 16)`` at
+``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,
+``willmore+area``) the region is about 2,500 triangles after 2 rounds, against
 about 190,000 after 41 rounds with ``extension="zero"``.
 
 Duals outside the region
@@ -117,7 +121,8 @@ with ``y_hat = 0`` on a much smaller region exists:
 ``bench/probe_compact_duals.py`` solves for the optimal dual of the full
 model with the least distance-weighted L1 norm, and it is nonzero on 1,031
 of the 34,872 triangles of that instance (2,375 of 88,952 in ``(6, 6, 2)``),
-against the 3,959 (20,068) the region grows to.  So for this energy the
+against the 2,116 (5,571) the region grows to by default (4,060 and 20,068
+with flat continuation).  So for this energy the
 limit is the relaxation's free leaks, which guide the growth, not the zero
 extension of the proof.
 
@@ -163,7 +168,7 @@ from tumcheck.colgen.fans import EdgeFans, FanBlock, PairBlock, full_d_bytes
 from tumcheck.colgen.ilp import solve_ilp_colgen
 from tumcheck.colgen.lp import ColumnGenerationResult, solve_colgen
 from tumcheck.colgen.pricing import PricingRound, price_dictionary
-from tumcheck.colgen.region import MAX_PARTNERS_PER_LEAK
+from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK, MAX_PARTNERS_PER_LEAK
 
 __all__ = [
     "ColumnGenerationResult",
@@ -176,6 +181,8 @@ __all__ = [
     "full_d_bytes",
     "restricted_model",
     "solve_colgen",
+    "DEFAULT_FLAT_DEPTH",
+    "DEFAULT_PARTNERS_PER_LEAK",
     "MAX_PARTNERS_PER_LEAK",
     "ParityCut",
     "parity_cut",

@@ -40,6 +40,7 @@ from tumcheck.colgen.certificates import OutsidePricing, exact_outside_pricing, 
 from tumcheck.colgen.costs import QuadrangleCosts
 from tumcheck.colgen.fans import EdgeFans
 from tumcheck.colgen.lp import solve_colgen
+from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK
 from tumcheck.errors import InputError
 from tumcheck.faces import FaceResult, explore_face
 from tumcheck.lattice import TriangleSpace
@@ -105,8 +106,8 @@ def explore_colgen_face(
     progress: bool = False,
     max_rounds: int = MAX_CERTIFY_ROUNDS,
     colgen_result: SolveResult | None = None,
-    flat_depth: int = 6,
-    partners_per_leak: int = 2,
+    flat_depth: int = DEFAULT_FLAT_DEPTH,
+    partners_per_leak: int = DEFAULT_PARTNERS_PER_LEAK,
 ) -> ColgenFace:
     """Column generation, then the restricted optimal face, certified against the whole dictionary exactly.
 

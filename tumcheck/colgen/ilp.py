@@ -31,6 +31,7 @@ from tumcheck.colgen.fans import EdgeFans
 from tumcheck.colgen.lp import ColumnGenerationResult, solve_colgen
 from tumcheck.colgen.master import MODEL_STATUS
 from tumcheck.colgen.pricing import price_dictionary
+from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK
 from tumcheck.lattice import Quadrangles, TriangleSpace
 from tumcheck.solve import DEFAULT_TOLERANCE, check_integrality
 
@@ -120,8 +121,8 @@ def solve_ilp_colgen(
     cut_rounds: int = 20,
     progress: bool = False,
     tol: float = DEFAULT_TOLERANCE,
-    flat_depth: int = 6,
-    partners_per_leak: int = 2,
+    flat_depth: int = DEFAULT_FLAT_DEPTH,
+    partners_per_leak: int = DEFAULT_PARTNERS_PER_LEAK,
     extension: Literal["area", "zero"] = "area",
     symmetry: bool = True,
 ) -> ColumnGenerationResult:

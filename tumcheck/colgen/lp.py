@@ -29,7 +29,7 @@ from tumcheck.colgen.fans import DEFAULT_BLOCK_PAIRS, EdgeFans
 from tumcheck.colgen.master import KIND_QUADRANGLE, KIND_TRIANGLE, RelaxedMaster
 from tumcheck.colgen.orbits import MasterOrbits, SymmetryBroken, instance_group, vertex_on_support
 from tumcheck.colgen.pricing import price_dictionary
-from tumcheck.colgen.region import check_growth
+from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK, check_growth
 from tumcheck.errors import InputError
 from tumcheck.lattice import TriangleSpace
 from tumcheck.solve import DEFAULT_TOLERANCE, SolveResult, check_integrality
@@ -57,8 +57,8 @@ def solve_colgen(
     tol: float = DEFAULT_TOLERANCE,
     pricing_tolerance: float = 1e-9,
     final_pricing: Literal["exact", "full", "bound"] = "exact",
-    flat_depth: int = 6,
-    partners_per_leak: int = 2,
+    flat_depth: int = DEFAULT_FLAT_DEPTH,
+    partners_per_leak: int = DEFAULT_PARTNERS_PER_LEAK,
     max_rounds: int | None = None,
     extension: Literal["area", "zero"] = "area",
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
@@ -93,9 +93,10 @@ def solve_colgen(
 
     ``flat_depth`` and ``partners_per_leak`` set how far the region grows at a
     leak (module docstring).  They change the path, never the optimum or its
-    proof.  The defaults (6, 2) suit boxes that the boundary fills; in a box
-    much wider than the boundary, ``flat_depth=0, partners_per_leak=4`` keeps
-    the region close to the duals' support (README, performance table).
+    proof.  The defaults (0, 4) are the one setting measured within 1.4x of the
+    fastest on every benchmark instance, in boxes the boundary fills as in boxes
+    much wider than it (README, performance table); larger values are for
+    experiments.
 
     ``extension`` sets the duals of the flags outside the region, in the
     frontier costs and the final pricing: ``"area"`` (default) a third of

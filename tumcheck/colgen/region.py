@@ -32,12 +32,26 @@ from tumcheck.colgen.costs import QuadrangleCosts
 from tumcheck.colgen.fans import EdgeFans, PairBlock
 from tumcheck.errors import InputError
 
-__all__ = ["CANDIDATES", "MAX_PARTNERS_PER_LEAK", "GrowingArray", "CandidateLists", "flat_closure", "check_growth"]
+__all__ = [
+    "CANDIDATES",
+    "DEFAULT_FLAT_DEPTH",
+    "DEFAULT_PARTNERS_PER_LEAK",
+    "MAX_PARTNERS_PER_LEAK",
+    "GrowingArray",
+    "CandidateLists",
+    "flat_closure",
+    "check_growth",
+]
 
 # Each region flag keeps its CANDIDATES cheapest outside partners (the candidate lists), so at most that
 # many join per leak.
 CANDIDATES = 8
 MAX_PARTNERS_PER_LEAK = CANDIDATES
+# The one default growth: the four cheapest partners of each leak, no flat continuation.  Measured against
+# five other settings on seven instances (README, performance table): within 1.4x of the fastest setting
+# everywhere, where flat continuation (6, 2) was up to 4.6x slower in boxes wider than the boundary.
+DEFAULT_FLAT_DEPTH = 0
+DEFAULT_PARTNERS_PER_LEAK = 4
 
 
 class GrowingArray:

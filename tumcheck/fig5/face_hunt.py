@@ -115,8 +115,7 @@ def _explore_colgen_spec(spec: dict, base: dict, start: float):
             seed=int(spec.get("seed", 0)),
             time_limit=spec.get("time_limit", 1800.0),
             face_time_limit=float(spec.get("face_time_limit", 60.0)),
-            flat_depth=int(spec.get("flat_depth", 6)),
-            partners_per_leak=int(spec.get("partners_per_leak", 2)),
+            **{name: int(spec[name]) for name in ("flat_depth", "partners_per_leak") if name in spec},
         )
     except InputError as exc:
         return (
@@ -240,8 +239,7 @@ def face_specs(level: str = "small") -> list[dict]:
                 if weight is not None:
                     spec["area_weight"] = weight
                 if level == "huge":
-                    # the growth for boxes wider than the surface (tumcheck.colgen.region): 180 s instead of > 17 min
-                    spec.update(method="colgen", flat_depth=0, partners_per_leak=4)
+                    spec["method"] = "colgen"
                 specs.append(spec)
     return specs
 
