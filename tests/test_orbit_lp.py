@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 
 import numpy as np
 import pytest
@@ -104,7 +105,13 @@ def test_a_space_too_large_is_refused_up_front_with_its_estimate(capsys):
     assert main([*argv, "--method", "orbits", "--max-memory", "4"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "GB" in err[0]
-    assert main([*argv[:-4], "--boundary", "circle:5", "--method", "orbits", "--drop-flat-folds"]) == 2
+    # The box allows 8 maps, the conormal triangles keep 4: refused as soon as the group is known, before the
+    # 253 M quadrangles are streamed (the memory limit set so that 8 maps would fit and 4 would not).
+    started = time.perf_counter()
+    assert main([*argv, "--method", "orbits", "--drop-flat-folds", "--max-memory", "30"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "GB" in err[0] and "limit of 30 GB" in err[0]
+    assert time.perf_counter() - started < 60
 
 
 def test_a_time_limit_returns_a_proven_bound_never_an_exception(tmp_path):

@@ -245,6 +245,9 @@ def solve_orbit_lp(
     dropped: dict[str, str] = {}
     while True:
         elements, rejected = instance_group(space, rhs, fixed, costs.triangle, dropped)
+        # The stream below can only drop maps: the group kept by the triangle data bounds the memory from below
+        # already, so a space too large for it is refused before the stream, not after it.
+        check_memory(estimate_orbit_memory(space, len(elements) + 1), max_memory)
         bar = None
         if progress:
             from tqdm import tqdm
