@@ -522,11 +522,12 @@ def main(argv=None) -> int:
             shape, m, *spec, conormal = args.instance.split(":")
             instance = (tuple(int(v) for v in shape.split(",")), int(m), ":".join(spec), conormal)
         report["default"] = compare(*instance, **options)
+        measured = {}  # a rung both ladders hold is measured once
         if args.ladder:
-            report["ladder"] = [compare(*rung, **options) for rung in LADDER]
+            report["ladder"] = [measured.setdefault(rung, compare(*rung, **options)) for rung in LADDER]
             print_ladder("ladder", [report["default"]] + report["ladder"])
-        elif args.box:
-            report["box"] = [compare(*rung, **options) for rung in BOX]
+        if args.box:
+            report["box"] = [measured[rung] if rung in measured else compare(*rung, **options) for rung in BOX]
             print_ladder("box ladder", [report["default"]] + report["box"])
         if args.scaled:
             report["scaled"] = [compare(*rung, **options) for rung in SCALED]
