@@ -7,8 +7,8 @@ from tumcheck.boundary import parse_boundary, rhs_d
 from tumcheck.colgen import EdgeFans, QuadrangleCosts, solve_colgen
 from tumcheck.colgen.orbits import MasterOrbits, SymmetryBroken, instance_group
 from tumcheck.lattice import SIDE_VERTICES, TriangleSpace
+from tumcheck.lattice_maps import flag_map, lattice_maps, triangle_map
 from tumcheck.optimality import optimality_certificate, verify_optimality_certificate
-from tumcheck.symmetry import _flag_map, _triangle_map, lattice_maps
 
 SYMMETRIC = [
     ((4, 4, 2), 5, "rect:4x4", "up", "willmore"),
@@ -106,13 +106,13 @@ def test_flag_maps_send_each_flag_to_the_image_triangles_side_on_the_image_edge(
     flags = np.arange(3 * space.n_oriented)
     corners = space.triangles[flags // 6]
     for name, point_map in lattice_maps(space).items():
-        triangle_map = _triangle_map(space, point_map, name.startswith("mirror"))
-        image = _flag_map(space, point_map, triangle_map)
-        assert np.array_equal(image // 3, triangle_map[flags // 3])
+        triangle_perm = triangle_map(space, point_map, name.startswith("mirror"))
+        image = flag_map(space, point_map, triangle_perm)
+        assert np.array_equal(image // 3, triangle_perm[flags // 3])
         ends = np.sort(point_map[np.take_along_axis(corners, SIDE_VERTICES[flags % 3], axis=1)], axis=1)
         image_ends = np.sort(np.take_along_axis(space.triangles[image // 6], SIDE_VERTICES[image % 3], axis=1), axis=1)
         assert np.array_equal(ends, image_ends), name
-        assert np.array_equal(_flag_map(space, point_map, triangle_map, flags[::7]), image[::7])
+        assert np.array_equal(flag_map(space, point_map, triangle_perm, flags[::7]), image[::7])
 
 
 def test_the_cli_runs_the_plain_master_on_request_and_refuses_the_option_elsewhere(capsys):

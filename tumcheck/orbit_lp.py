@@ -65,6 +65,7 @@ from tumcheck.colgen.orbits import image_pairs, instance_group
 from tumcheck.colgen.pricing import price_dictionary
 from tumcheck.errors import InputError
 from tumcheck.lattice import TriangleSpace
+from tumcheck.lattice_maps import largest_group_order, lattice_maps, permutation_orbits
 from tumcheck.solve import (
     DEFAULT_TOLERANCE,
     GapReport,
@@ -73,14 +74,9 @@ from tumcheck.solve import (
     check_integrality,
     check_memory,
     estimate_memory,
+    solve_arrays,
 )
-from tumcheck.symmetry import (
-    FACE_TOLERANCE,
-    _orbits,
-    _run,
-    largest_group_order,
-    lattice_maps,
-)
+from tumcheck.symmetry import FACE_TOLERANCE
 
 __all__ = ["OrbitLPResult", "estimate_orbit_memory", "solve_orbit_lp"]
 
@@ -99,7 +95,7 @@ def estimate_orbit_memory(space: TriangleSpace, order: int | None = None) -> Mem
     """Expected peak memory of :func:`solve_orbit_lp` in ``space``, for a group of ``order`` maps.
 
     ``order`` defaults to the largest the box allows
-    (:func:`tumcheck.symmetry.largest_group_order`): the least memory the
+    (:func:`tumcheck.lattice_maps.largest_group_order`): the least memory the
     method can be expected to need.  Nothing is built: the counts are
     :func:`tumcheck.solve.estimate_memory`'s.
 
@@ -170,9 +166,9 @@ def _representatives(fans, costs, elements, block_pairs, bar) -> _Representative
 def _orbit_matrix(space, elements, reps: _Representatives, rhs, fixed, triangle_cost):
     """The orbit LP's arrays (module docstring) and the row orbits of the flags."""
     n_flags = 3 * space.n_oriented
-    row_orbit = _orbits([e.flag_map for e in elements], n_flags)
+    row_orbit = permutation_orbits([e.flag_map for e in elements], n_flags)
     row_sizes = np.bincount(row_orbit)
-    triangle_orbit = _orbits([e.triangle_map for e in elements], space.n_oriented)
+    triangle_orbit = permutation_orbits([e.triangle_map for e in elements], space.n_oriented)
     triangle_sizes = np.bincount(triangle_orbit)
     triangle_rep = np.unique(triangle_orbit, return_index=True)[1]
     n_tri_orbits = len(triangle_rep)
@@ -290,7 +286,7 @@ def solve_orbit_lp(
         f"HiGHS dual simplex on the orbit LP of {order} lattice symmetries built from the lattice, then on its face"
     )
     t0 = time.perf_counter()
-    status, message, objective, _, y_orbit, iterations, orbit_highs = _run(
+    status, message, objective, _, y_orbit, iterations, orbit_highs = solve_arrays(
         matrix,
         orbit_rhs,
         orbit_cost,
@@ -337,7 +333,7 @@ def solve_orbit_lp(
     timings["face"] = time.perf_counter() - t0
     details.update(face_quadrangles=int(ids.size), quadrangle_ids=ids, generated_quadrangles=int(ids.size))
     t0 = time.perf_counter()
-    status, message, face_objective, x, _, face_iterations, _ = _run(
+    status, message, face_objective, x, _, face_iterations, _ = solve_arrays(
         sp.csc_array(model.matrix.matrix, dtype=np.float64),
         model.rhs.astype(np.float64),
         model.cost,

@@ -66,10 +66,17 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
 from tumcheck.errors import InputError
-from tumcheck.lattice import SIDE_VERTICES, TriangleSpace
+from tumcheck.lattice import TriangleSpace
+from tumcheck.lattice_maps import (
+    flag_map,
+    group_closure,
+    largest_group_order,
+    lattice_maps,
+    permutation_orbits,
+    triangle_map,
+)
 from tumcheck.solve import (
     DEFAULT_TOLERANCE,
     GapReport,
@@ -80,8 +87,7 @@ from tumcheck.solve import (
     check_memory,
     estimate_memory,
     integrality_gap,
-    new_highs,
-    run_interruptibly,
+    solve_arrays,
 )
 
 __all__ = [
@@ -100,17 +106,6 @@ __all__ = [
 #: A column joins the face LP when its reduced cost under the symmetric dual is at most this.
 FACE_TOLERANCE = 1e-7
 
-# The maps (x, y) -> M (x, y) + t of the square [0, n]^2 onto itself (t follows from M and the box).
-_SQUARE_MAPS = {
-    "rotate 90": ((0, -1), (1, 0)),
-    "rotate 180": ((-1, 0), (0, -1)),
-    "rotate 270": ((0, 1), (-1, 0)),
-    "mirror x": ((-1, 0), (0, 1)),
-    "mirror y": ((1, 0), (0, -1)),
-    "mirror x=y": ((0, 1), (1, 0)),
-    "mirror x=-y": ((0, -1), (-1, 0)),
-}
-
 
 # Fitted to the peak RSS of `tumcheck solve --method symmetric --ilp --out` and bench_symmetry.py on
 # hemispheres (4 rotations): 0.65 GB at 1.25 M columns, 1.49 GB at 3.26 M, 2.91 GB at 6.70 M,
@@ -124,19 +119,6 @@ _SYMMETRIC_BASE = 150e6
 _SYMMETRIC_MODEL_PER_COLUMN = 133.0
 _SYMMETRIC_LP_PER_COLUMN = 467.0
 _SYMMETRIC_PER_ROW = 2500.0
-
-
-def largest_group_order(space: TriangleSpace) -> int:
-    """The order of the largest group of lattice symmetries a model in ``space`` can have.
-
-    Eight for a square footprint (the dihedral group of the square), four for a
-    rectangle: every symmetry :func:`model_symmetries` finds is one of these.
-
-    >>> largest_group_order(TriangleSpace((4, 4, 2), 5)), largest_group_order(TriangleSpace((4, 2, 2), 5))
-    (8, 4)
-    """
-    nx, ny, _ = space.shape
-    return 8 if nx == ny else 4
 
 
 def estimate_symmetric_memory(space: TriangleSpace, order: int | None = None) -> MemoryEstimate:
@@ -160,66 +142,6 @@ def estimate_symmetric_memory(space: TriangleSpace, order: int | None = None) ->
     per_column = _SYMMETRIC_MODEL_PER_COLUMN + _SYMMETRIC_LP_PER_COLUMN / order
     size = _SYMMETRIC_BASE + per_column * full.n_cols + _SYMMETRIC_PER_ROW * full.n_rows
     return MemoryEstimate(full.n_rows, full.n_cols, full.nnz, int(size))
-
-
-def lattice_maps(space: TriangleSpace) -> dict[str, np.ndarray]:
-    """The point permutations of the box's symmetries that keep the vertical (not the identity).
-
-    All seven of a square footprint (``nx == ny``), else the three that keep a
-    rectangle.  Each is an int64 array: point id -> image point id.
-
-    >>> sorted(lattice_maps(TriangleSpace((2, 1, 1), 2)))
-    ['mirror x', 'mirror y', 'rotate 180']
-    >>> lattice_maps(TriangleSpace((2, 2, 0), 2))["rotate 90"][:3].tolist()  # (0,0) -> (2,0), (0,1) -> (1,0), ...
-    [6, 3, 0]
-    """
-    nx, ny, _ = space.shape
-    pts = space.points
-    maps = {}
-    for name, (row0, row1) in _SQUARE_MAPS.items():
-        M = np.array([row0, row1], dtype=np.int64)
-        if nx != ny and M[0, 1] != 0:
-            continue  # swaps x and y: only for a square footprint
-        # M maps the box onto the box moved by -shift: the least corner of the image goes back to 0.
-        shift = -np.minimum(0, M @ np.array([nx, 0])) - np.minimum(0, M @ np.array([0, ny]))
-        xy = pts[:, :2] @ M.T + shift
-        maps[name] = np.asarray(space.point_id(np.column_stack([xy, pts[:, 2]])), dtype=np.int64)
-    return maps
-
-
-def _triangle_map(
-    space: TriangleSpace, point_map: np.ndarray, reverse: bool, oriented: np.ndarray | None = None
-) -> np.ndarray:
-    """Oriented triangle id -> image id (``-1`` where the image is not in the dictionary), for all or ``oriented``."""
-    vertices = point_map[space.oriented_vertices(oriented)]
-    if reverse:
-        vertices = vertices[:, [0, 2, 1]]
-    ordered = np.sort(vertices, axis=1)
-    keys = space._key3(ordered[:, 0], ordered[:, 1], ordered[:, 2])
-    position = np.minimum(np.searchsorted(space._triangle_keys, keys), space.n_triangles - 1)
-    found = space._triangle_keys[position] == keys
-    # Orientation 0 is a -> b -> c: the vertex after the smallest is the middle one.
-    smallest = np.argmin(vertices, axis=1)
-    after = vertices[np.arange(len(vertices)), (smallest + 1) % 3]
-    return np.where(found, 2 * position + (after != ordered[:, 1]), -1)
-
-
-def _flag_map(
-    space: TriangleSpace, point_map: np.ndarray, triangle_map: np.ndarray, flags: np.ndarray | None = None
-) -> np.ndarray:
-    """Flag id ``3 T + k`` -> image flag (the image triangle's side on the image edge), for every flag or ``flags``.
-
-    The image side is the one opposite the image of the corner opposite side ``k``.
-    """
-    flags = np.arange(3 * space.n_oriented) if flags is None else np.asarray(flags, dtype=np.int64)
-    tri, side = flags // 3, flags % 3
-    opposite = 3 - SIDE_VERTICES.sum(axis=1)  # the corner not on each side
-    side_opposite = np.argsort(opposite)  # the side opposite each corner
-    corner = space.triangles[tri // 2, opposite[side]]
-    image = triangle_map[tri]
-    image_corners = space.triangles[image // 2]
-    position = np.argmax(image_corners == point_map[corner][:, None], axis=1)
-    return 3 * image + side_opposite[position]
 
 
 def _column_keys(A: sp.csc_array, row_map: np.ndarray, n_rows: int) -> np.ndarray:
@@ -274,16 +196,6 @@ class Symmetries:
         )
 
 
-def _orbits(maps: list[np.ndarray], n: int) -> np.ndarray:
-    if not maps:
-        return np.arange(n, dtype=np.int64)
-    source = np.concatenate([np.arange(n)] * len(maps))
-    target = np.concatenate(maps)
-    graph = sp.coo_array((np.ones(len(source), dtype=np.int8), (source, target)), shape=(n, n))
-    _, labels = connected_components(graph, directed=True, connection="weak")
-    return labels.astype(np.int64)
-
-
 def _invariance_failure(model: Model, coo: sp.coo_array, row_map: np.ndarray, column_map: np.ndarray) -> str:
     """Why ``(row_map, column_map)`` is not a symmetry of ``model`` (cheapest test first), or ``""``."""
     if not np.all(np.bincount(column_map, minlength=model.n_cols) == 1):
@@ -306,21 +218,6 @@ def _invariance_failure(model: Model, coo: sp.coo_array, row_map: np.ndarray, co
     ):
         return "the matrix is not invariant"
     return ""
-
-
-def _closure(maps: list[tuple[np.ndarray, bool]]) -> list[tuple[np.ndarray, bool]]:
-    """Every composition of the given point maps (with their orientation flags): the group they generate."""
-    group = list(maps)
-    grew = True
-    while grew:
-        grew = False
-        for p, r in list(group):
-            for q, t in list(group):
-                composed = (p[q], r != t)
-                if not any(composed[1] == u and np.array_equal(composed[0], v) for v, u in group):
-                    group.append(composed)
-                    grew = True
-    return group
 
 
 def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
@@ -355,16 +252,16 @@ def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
         if any(reverse == r and np.array_equal(point_map, p) for p, r in accepted):
             names.append(name)  # a composition of symmetries already checked is one: no check, no new orbits
             continue
-        triangle_map = _triangle_map(space, point_map, reverse)
-        if (triangle_map < 0).any():
+        triangle_perm = triangle_map(space, point_map, reverse)
+        if (triangle_perm < 0).any():
             rejected[name] = "a triangle's image is not in the dictionary"
             continue
-        row_map = _flag_map(space, point_map, triangle_map)
+        row_map = flag_map(space, point_map, triangle_perm)
         # The cheap tests first: the right-hand side and the fixed triangles need no column map.
         if not np.array_equal(model.rhs[row_map], model.rhs):
             rejected[name] = "the right-hand side is not invariant"
             continue
-        if not np.array_equal(np.sort(triangle_map[model.fixed]), np.sort(model.fixed)):
+        if not np.array_equal(np.sort(triangle_perm[model.fixed]), np.sort(model.fixed)):
             rejected[name] = "the fixed columns are not invariant"
             continue
         keys = _column_keys(A, row_map, model.n_rows)
@@ -380,13 +277,13 @@ def model_symmetries(model: Model, progress: bool = False) -> Symmetries:
         names.append(name)
         row_maps.append(row_map)
         column_maps.append(column_map)
-        accepted = _closure(accepted + [(point_map, reverse)])
+        accepted = group_closure(accepted + [(point_map, reverse)])
     return Symmetries(
         names,
         row_maps,
         column_maps,
-        _orbits(row_maps, model.n_rows),
-        _orbits(column_maps, model.n_cols),
+        permutation_orbits(row_maps, model.n_rows),
+        permutation_orbits(column_maps, model.n_cols),
         rejected,
     )
 
@@ -430,34 +327,6 @@ def orbit_model(model: Model, group: Symmetries) -> OrbitModel:
         np.bincount(group.row_orbit),
         np.bincount(group.column_orbit),
     )
-
-
-def _run(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label, progress):
-    """HiGHS's dual simplex on plain arrays: (status, objective, x, row duals)."""
-    from tumcheck.solve.highs import _status
-
-    highs = new_highs(verbose, time_limit)
-    empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
-    highs.addRows(len(rhs), rhs, rhs, 0, empty_i, empty_i, empty_f)
-    highs.addCols(
-        len(cost),
-        np.asarray(cost, dtype=np.float64),
-        np.asarray(lower, dtype=np.float64),
-        np.asarray(upper, dtype=np.float64),
-        int(matrix.nnz),
-        matrix.indptr[:-1].astype(np.int32),
-        matrix.indices.astype(np.int32),
-        matrix.data.astype(np.float64),
-    )
-    for option, value in (("presolve", "off"), ("solver", "simplex"), ("simplex_strategy", 1)):
-        highs.setOptionValue(option, value)
-    run_interruptibly(highs, label if progress else None)
-    status, message = _status(highs)
-    info = highs.getInfo()
-    solution = highs.getSolution()
-    x = np.asarray(solution.col_value) if int(info.primal_solution_status) == 2 else None
-    y = np.asarray(solution.row_dual) if int(info.dual_solution_status) >= 1 else None
-    return status, message, float(info.objective_function_value), x, y, int(info.simplex_iteration_count), highs
 
 
 def _infeasibility(model: Model, group: Symmetries, reduced: OrbitModel, highs) -> str:
@@ -528,7 +397,7 @@ def solve_symmetric(
     empty = np.zeros(0, dtype=np.int64)
     method = f"HiGHS dual simplex on the orbit LP of {group.order} lattice symmetries, then on its optimal face"
     t0 = time.perf_counter()
-    status, message, objective, z, y_orbit, iterations, highs = _run(
+    status, message, objective, z, y_orbit, iterations, highs = solve_arrays(
         reduced.matrix,
         reduced.rhs,
         reduced.cost,
@@ -559,7 +428,7 @@ def solve_symmetric(
     details["face_columns"] = int(face.size)
     t0 = time.perf_counter()
     sub = sp.csc_array(A[:, face], dtype=np.float64)
-    status, message, face_objective, x_face, _, face_iterations, _ = _run(
+    status, message, face_objective, x_face, _, face_iterations, _ = solve_arrays(
         sub,
         model.rhs.astype(np.float64),
         model.cost[face],

@@ -1,7 +1,7 @@
 """Lattice symmetries inside column generation: the group of an instance, and the orbits the master works on.
 
 An instance whose boundary, fixed triangles and costs are invariant under a
-lattice map of the box (:func:`tumcheck.symmetry.lattice_maps`; a reflection
+lattice map of the box (:func:`tumcheck.lattice_maps.lattice_maps`; a reflection
 composed with the reversal of orientations) has an LP relaxation (9) that is
 invariant too, and so has every master over an invariant region
 (:mod:`tumcheck.colgen.master`).  The master is then solved as its **orbit
@@ -47,8 +47,8 @@ import numpy as np
 from tumcheck.colgen.costs import QuadrangleCosts
 from tumcheck.colgen.fans import EdgeFans, PairBlock
 from tumcheck.lattice import TriangleSpace
-from tumcheck.solve import Model
-from tumcheck.symmetry import _closure, _flag_map, _run, _triangle_map, lattice_maps
+from tumcheck.lattice_maps import flag_map, group_closure, lattice_maps, triangle_map
+from tumcheck.solve import Model, solve_arrays
 
 __all__ = ["GroupElement", "instance_group", "image_pairs", "MasterOrbits", "SymmetryBroken", "vertex_on_support"]
 
@@ -100,11 +100,11 @@ def instance_group(
                 None,
             )
             if factors is None:
-                triangle_map = _triangle_map(space, point_map, reverse)
-                flag_map = _flag_map(space, point_map, triangle_map)
+                triangle_perm = triangle_map(space, point_map, reverse)
+                flag_perm = flag_map(space, point_map, triangle_perm)
             else:
                 (_, _, tri_a, flag_a), (_, _, tri_b, flag_b) = factors
-                triangle_map, flag_map = tri_a[tri_b], flag_a[flag_b]
+                triangle_perm, flag_perm = tri_a[tri_b], flag_a[flag_b]
         else:
             if name in dropped:
                 rejected[name] = dropped[name]
@@ -112,35 +112,35 @@ def instance_group(
             # The boundary's triangles alone first: most maps fail there.
             near = np.unique(np.concatenate([boundary_flags // 3, fixed]))
             near_map = np.full(space.n_oriented, -1, dtype=np.int64)
-            near_map[near] = _triangle_map(space, point_map, reverse, near)
+            near_map[near] = triangle_map(space, point_map, reverse, near)
             if (near_map[near] < 0).any():
                 rejected[name] = "a triangle's image is not in the dictionary"
                 continue
-            image = _flag_map(space, point_map, near_map, boundary_flags)
+            image = flag_map(space, point_map, near_map, boundary_flags)
             if not np.array_equal(rhs[image], rhs[boundary_flags]):
                 rejected[name] = "the right-hand side is not invariant"
                 continue
             if not np.array_equal(np.sort(near_map[fixed]), fixed_sorted):
                 rejected[name] = "the fixed triangles are not invariant"
                 continue
-            triangle_map = _triangle_map(space, point_map, reverse)
-            if (triangle_map < 0).any():
+            triangle_perm = triangle_map(space, point_map, reverse)
+            if (triangle_perm < 0).any():
                 rejected[name] = "a triangle's image is not in the dictionary"
                 continue
-            if not np.array_equal(triangle_cost[triangle_map], triangle_cost):
+            if not np.array_equal(triangle_cost[triangle_perm], triangle_cost):
                 rejected[name] = "a triangle's cost is not invariant"
                 continue
             # A permutation that keeps r on its support keeps it everywhere.
-            flag_map = _flag_map(space, point_map, triangle_map)
-            accepted = _closure(accepted + [(point_map, reverse)])
-        known.append((point_map, reverse, triangle_map, flag_map))
-        elements.append(GroupElement(name, triangle_map, flag_map, not composed))
+            flag_perm = flag_map(space, point_map, triangle_perm)
+            accepted = group_closure(accepted + [(point_map, reverse)])
+        known.append((point_map, reverse, triangle_perm, flag_perm))
+        elements.append(GroupElement(name, triangle_perm, flag_perm, not composed))
     return elements, rejected
 
 
-def image_pairs(fans: EdgeFans, block: PairBlock, flag_map: np.ndarray) -> tuple[PairBlock, bool]:
+def image_pairs(fans: EdgeFans, block: PairBlock, flag_perm: np.ndarray) -> tuple[PairBlock, bool]:
     """The quadrangles of ``block`` under a flag permutation, and whether every image is a quadrangle."""
-    a, b = flag_map[block.plus_flag], flag_map[block.minus_flag]
+    a, b = flag_perm[block.plus_flag], flag_perm[block.minus_flag]
     pos_a, plus_a = fans.flag_positions(a)
     pos_b, plus_b = fans.flag_positions(b)
     plus_pos = np.where(plus_a, pos_a, pos_b)
@@ -232,14 +232,14 @@ class MasterOrbits:
 def _solve_on(model: Model, columns: np.ndarray, integral: bool, time_limit: float | None):
     """HiGHS on ``model`` with every column outside ``columns`` at 0: (status message, values on ``columns``).
 
-    The LP by the dual simplex (:func:`tumcheck.symmetry._run`), then, with ``integral``, branch and cut
+    The LP by the dual simplex (:func:`tumcheck.solve.solve_arrays`), then, with ``integral``, branch and cut
     from it.
     """
     A = model.matrix.matrix.tocsc()[:, columns]
     rows = np.flatnonzero(np.diff(A.tocsr().indptr))
     A = A.tocsr()[rows].tocsc()
     rhs = model.rhs[rows].astype(np.float64)
-    status, message, _, x, _, _, highs = _run(
+    status, message, _, x, _, _, highs = solve_arrays(
         A,
         rhs,
         model.cost[columns],

@@ -69,6 +69,7 @@ from tumcheck.solve.highs import load_model as load_model
 from tumcheck.solve.highs import new_highs as new_highs
 from tumcheck.solve.highs import run_interruptibly as run_interruptibly
 from tumcheck.solve.highs import set_basis, show_solver_log
+from tumcheck.solve.highs import solve_arrays as solve_arrays
 from tumcheck.solve.ilp import integrality_gap, solve, solve_ilp
 from tumcheck.solve.lp import solve_lp
 from tumcheck.solve.memory import (

@@ -255,3 +255,34 @@ def set_basis(highs, basis: tuple[np.ndarray, np.ndarray]) -> None:
     hb.row_status = [codes[int(s)] for s in row_status]
     hb.valid = True
     highs.setBasis(hb)
+
+
+def solve_arrays(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label, progress):
+    """HiGHS's dual simplex on ``min cost.x  s.t.  matrix x = rhs,  lower <= x <= upper`` (``matrix`` CSC).
+
+    Returns ``(status, message, objective, x, row duals, simplex iterations, the Highs object)``; ``x`` and
+    the duals are ``None`` where HiGHS has none.  The orbit LPs of :mod:`tumcheck.symmetry`,
+    :mod:`tumcheck.orbit_lp` and :mod:`tumcheck.colgen.orbits` are solved this way.
+    """
+    highs = new_highs(verbose, time_limit)
+    empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
+    highs.addRows(len(rhs), rhs, rhs, 0, empty_i, empty_i, empty_f)
+    highs.addCols(
+        len(cost),
+        np.asarray(cost, dtype=np.float64),
+        np.asarray(lower, dtype=np.float64),
+        np.asarray(upper, dtype=np.float64),
+        int(matrix.nnz),
+        matrix.indptr[:-1].astype(np.int32),
+        matrix.indices.astype(np.int32),
+        matrix.data.astype(np.float64),
+    )
+    for option, value in (("presolve", "off"), ("solver", "simplex"), ("simplex_strategy", 1)):
+        highs.setOptionValue(option, value)
+    run_interruptibly(highs, label if progress else None)
+    status, message = _status(highs)
+    info = highs.getInfo()
+    solution = highs.getSolution()
+    x = np.asarray(solution.col_value) if int(info.primal_solution_status) == 2 else None
+    y = np.asarray(solution.row_dual) if int(info.dual_solution_status) >= 1 else None
+    return status, message, float(info.objective_function_value), x, y, int(info.simplex_iteration_count), highs
