@@ -421,11 +421,8 @@ def ilp_comparison() -> list[dict]:
     return rows
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
-    parser.add_argument("--scaled", action="store_true", help="also a ladder where box and square grow together")
-    parser.add_argument("--box", action="store_true", help="also the 4 x 4 square in boxes (5,5,2) to (8,8,2)")
+def add_growth_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--flat-depth`` and ``--partners-per-leak``, defaulting to column generation's own defaults."""
     parser.add_argument(
         "--flat-depth",
         type=int,
@@ -438,6 +435,14 @@ def main(argv=None) -> int:
         default=DEFAULT_PARTNERS_PER_LEAK,
         help=f"colgen's partners per leak (default {DEFAULT_PARTNERS_PER_LEAK})",
     )
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ladder", action="store_true", help="also the ladder of richer and larger spaces")
+    parser.add_argument("--scaled", action="store_true", help="also a ladder where box and square grow together")
+    parser.add_argument("--box", action="store_true", help="also the 4 x 4 square in boxes (5,5,2) to (8,8,2)")
+    add_growth_arguments(parser)
     parser.add_argument("--ilp", action="store_true", help="also the ILP pipeline on proofs/fractional-*.json")
     parser.add_argument(
         "--growth-sweep", action="store_true", help="only colgen, under eight growth settings on seven instances"

@@ -38,9 +38,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_colgen import _peak_gb, in_fresh_process, machine_load, with_cpu  # noqa: E402
-
-from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK  # noqa: E402
+from bench_colgen import _peak_gb, add_growth_arguments, in_fresh_process, machine_load, with_cpu  # noqa: E402
 
 SMOOTH_HEMISPHERE = 2 * math.pi  # int ((k1 + k2) / 2)^2 dA over a round hemisphere, any radius
 
@@ -133,18 +131,7 @@ def main(argv=None) -> int:
     parser.add_argument("--full-max", type=float, default=1e7, help="largest full model (quadrangles) for HiGHS")
     parser.add_argument("--no-highs", action="store_true", help="column generation only")
     parser.add_argument("--no-colgen", action="store_true", help="HiGHS's MIP on the full model only")
-    parser.add_argument(
-        "--flat-depth",
-        type=int,
-        default=DEFAULT_FLAT_DEPTH,
-        help=f"colgen's flat continuation depth (default {DEFAULT_FLAT_DEPTH})",
-    )
-    parser.add_argument(
-        "--partners-per-leak",
-        type=int,
-        default=DEFAULT_PARTNERS_PER_LEAK,
-        help=f"colgen's partners per leak (default {DEFAULT_PARTNERS_PER_LEAK})",
-    )
+    add_growth_arguments(parser)
     parser.add_argument("--json", help="write the numbers here (rewritten after every instance)")
     args = parser.parse_args(argv)
     if args.no_colgen and args.no_highs:
