@@ -509,6 +509,7 @@ def main(argv=None) -> int:
                     energy=energy,
                     growth=growth,
                     extension=args.extension,
+                    symmetry=not args.no_symmetry,
                 )
             )
     else:

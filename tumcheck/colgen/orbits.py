@@ -40,7 +40,7 @@ without the group).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -63,12 +63,34 @@ class SymmetryBroken(Exception):
 
 @dataclass
 class GroupElement:
-    """One map of the group: its name, and the oriented triangle and flag permutations."""
+    """One map of the group: its name, its point map and orientation reversal, and the oriented triangle
+    permutation.
+
+    The flag permutation follows from those two (:func:`tumcheck.lattice_maps.flag_map`); column generation
+    needs it only on the flags it meets (:meth:`flag_image`), the orbit LP on all of them (:attr:`flag_map`,
+    computed once).
+    """
 
     name: str
     triangle_map: np.ndarray
-    flag_map: np.ndarray
+    point_map: np.ndarray
     checked: bool  # a generator, checked explicitly (the others are its compositions)
+    space: TriangleSpace = field(repr=False, compare=False, default=None)
+    _flags: np.ndarray | None = field(repr=False, compare=False, default=None)
+
+    def flag_image(self, flags: np.ndarray) -> np.ndarray:
+        """The image of each of ``flags``."""
+        flags = np.asarray(flags, dtype=np.int64)
+        if self._flags is not None:
+            return self._flags[flags]
+        return flag_map(self.space, self.point_map, self.triangle_map, flags)
+
+    @property
+    def flag_map(self) -> np.ndarray:
+        """The flag permutation of the whole space."""
+        if self._flags is None:
+            self._flags = flag_map(self.space, self.point_map, self.triangle_map)
+        return self._flags
 
 
 def instance_group(
@@ -84,8 +106,8 @@ def instance_group(
     accepted: list[tuple[np.ndarray, bool]] = []
     fixed_sorted = np.sort(fixed)
     boundary_flags = np.flatnonzero(rhs)
-    # (point map, reversal, triangle map, flag map) of the identity and of every kept map.
-    known = [(np.arange(len(space.points)), False, np.arange(space.n_oriented), np.arange(3 * space.n_oriented))]
+    # (point map, reversal, triangle map) of the identity and of every kept map.
+    known = [(np.arange(len(space.points)), False, np.arange(space.n_oriented))]
     for name, point_map in lattice_maps(space).items():
         reverse = name.startswith("mirror")
         composed = any(reverse == r and np.array_equal(point_map, p) for p, r in accepted)
@@ -101,10 +123,9 @@ def instance_group(
             )
             if factors is None:
                 triangle_perm = triangle_map(space, point_map, reverse)
-                flag_perm = flag_map(space, point_map, triangle_perm)
             else:
-                (_, _, tri_a, flag_a), (_, _, tri_b, flag_b) = factors
-                triangle_perm, flag_perm = tri_a[tri_b], flag_a[flag_b]
+                (_, _, tri_a), (_, _, tri_b) = factors
+                triangle_perm = tri_a[tri_b]
         else:
             if name in dropped:
                 rejected[name] = dropped[name]
@@ -131,16 +152,19 @@ def instance_group(
                 rejected[name] = "a triangle's cost is not invariant"
                 continue
             # A permutation that keeps r on its support keeps it everywhere.
-            flag_perm = flag_map(space, point_map, triangle_perm)
             accepted = group_closure(accepted + [(point_map, reverse)])
-        known.append((point_map, reverse, triangle_perm, flag_perm))
-        elements.append(GroupElement(name, triangle_perm, flag_perm, not composed))
+        known.append((point_map, reverse, triangle_perm))
+        elements.append(GroupElement(name, triangle_perm, point_map, not composed, space))
     return elements, rejected
 
 
-def image_pairs(fans: EdgeFans, block: PairBlock, flag_perm: np.ndarray) -> tuple[PairBlock, bool]:
-    """The quadrangles of ``block`` under a flag permutation, and whether every image is a quadrangle."""
-    a, b = flag_perm[block.plus_flag], flag_perm[block.minus_flag]
+def image_pairs(fans: EdgeFans, block: PairBlock, flag_perm: np.ndarray | GroupElement) -> tuple[PairBlock, bool]:
+    """The quadrangles of ``block`` under a flag permutation (an array, or a :class:`GroupElement`'s images
+    of just the block's flags), and whether every image is a quadrangle."""
+    if isinstance(flag_perm, GroupElement):
+        a, b = flag_perm.flag_image(block.plus_flag), flag_perm.flag_image(block.minus_flag)
+    else:
+        a, b = flag_perm[block.plus_flag], flag_perm[block.minus_flag]
     pos_a, plus_a = fans.flag_positions(a)
     pos_b, plus_b = fans.flag_positions(b)
     plus_pos = np.where(plus_a, pos_a, pos_b)
@@ -188,7 +212,7 @@ class MasterOrbits:
     def flag_orbits(self, flags: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each flag's orbit representative (the least id: a flag of the triangle representative) and size."""
         flags = np.asarray(flags, dtype=np.int64)
-        return _orbit_of(np.stack([flags] + [e.flag_map[flags] for e in self.elements]))
+        return _orbit_of(np.stack([flags] + [e.flag_image(flags) for e in self.elements]))
 
     def is_representative(self, triangles: np.ndarray) -> np.ndarray:
         return self.triangle_orbits(triangles)[0] == triangles
@@ -201,7 +225,7 @@ class MasterOrbits:
         key = block.ids.copy()
         stabilizer = np.ones(block.size, dtype=np.int64)
         for element in self.elements:
-            image, valid = image_pairs(self.fans, block, element.flag_map)
+            image, valid = image_pairs(self.fans, block, element)
             if not valid:
                 raise SymmetryBroken(element.name, "a quadrangle's image is not a quadrangle")
             if not np.array_equal(self.costs.pair_costs(image), cost):
@@ -217,7 +241,7 @@ class MasterOrbits:
         block = PairBlock(
             q.edge, q.plus, q.minus, 3 * q.plus + q.plus_side, 3 * q.minus + q.minus_side, ids, np.arange(len(ids))
         )
-        members = [ids] + [image_pairs(self.fans, block, e.flag_map)[0].ids for e in self.elements]
+        members = [ids] + [image_pairs(self.fans, block, e)[0].ids for e in self.elements]
         all_ids, first = np.unique(np.concatenate(members), return_index=True)
         return all_ids, np.tile(np.asarray(values, dtype=np.float64), self.order)[first]
 
