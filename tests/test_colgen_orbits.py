@@ -83,6 +83,33 @@ def test_a_map_that_fails_on_a_quadrangle_restarts_without_the_group(monkeypatch
     assert result.details["symmetry_dropped"] == "rotate 90: a quadrangle's cost is not invariant"
 
 
+def test_a_triangle_cost_that_breaks_the_group_is_caught_where_the_master_meets_it():
+    """Column generation checks triangles as they join (``whole=False``); the orbit LP checks them all at once."""
+    space = TriangleSpace((4, 4, 2), 5)
+    boundary = parse_boundary(space, "rect:4x4", "inward")
+    fans = EdgeFans(space)
+    costs = QuadrangleCosts(fans, "willmore+area")
+    far = int(np.argmax(costs.triangle))  # a costly triangle: no boundary triangle, not on the optimum
+    costs.triangle[far] *= 1.5
+    args = (space, rhs_d(boundary), boundary.fixed_triangles, costs.triangle, {})
+    lazy, _ = instance_group(*args, whole=False)
+    kept = [e.name for e in lazy]
+    assert kept == ["rotate 180", "mirror x=y", "mirror x=-y"]  # the maps the boundary alone keeps
+    whole, rejected = instance_group(*args)
+    assert whole == [] and all(rejected[name] == "a triangle's cost is not invariant" for name in kept)
+    orbits = MasterOrbits(fans, costs, lazy)
+    far_orbit = [far] + [int(e.triangle_image(np.array([far]))[0]) for e in lazy]
+    others = np.setdiff1d(np.arange(space.n_oriented), far_orbit)[:50]
+    assert orbits.triangle_orbits(others)[0].shape == (50,)  # triangles whose orbits keep their costs pass
+    with pytest.raises(SymmetryBroken, match="a triangle's cost is not invariant"):
+        orbits.triangle_orbits(np.array([far]))
+    # The lazy images are the whole permutations' own.
+    for element in lazy:
+        assert np.array_equal(element.triangle_image(others), element.triangle_map[others])
+        flags = 3 * others[:, None] + np.arange(3)
+        assert np.array_equal(element.flag_image(flags.ravel()), element.flag_map[flags.ravel()])
+
+
 def test_the_group_of_the_hemisphere_is_its_rotations_and_the_reflections_fail_on_the_boundary():
     space = TriangleSpace((4, 4, 2), 5)
     boundary = parse_boundary(space, "circle:2", "up")

@@ -104,18 +104,24 @@ def triangle_map(
 
 
 def flag_map(
-    space: TriangleSpace, point_map: np.ndarray, triangle_map: np.ndarray, flags: np.ndarray | None = None
+    space: TriangleSpace,
+    point_map: np.ndarray,
+    triangle_map: np.ndarray | None,
+    flags: np.ndarray | None = None,
+    *,
+    image_triangles: np.ndarray | None = None,
 ) -> np.ndarray:
     """Flag id ``3 T + k`` -> image flag (the image triangle's side on the image edge), for every flag or ``flags``.
 
-    The image side is the one opposite the image of the corner opposite side ``k``.
+    The image side is the one opposite the image of the corner opposite side ``k``.  The image triangles
+    come from ``triangle_map`` (indexed by triangle id), or are given for ``flags`` as ``image_triangles``.
     """
     flags = np.arange(3 * space.n_oriented) if flags is None else np.asarray(flags, dtype=np.int64)
     tri, side = flags // 3, flags % 3
     opposite = 3 - SIDE_VERTICES.sum(axis=1)  # the corner not on each side
     side_opposite = np.argsort(opposite)  # the side opposite each corner
     corner = space.triangles[tri // 2, opposite[side]]
-    image = triangle_map[tri]
+    image = triangle_map[tri] if image_triangles is None else np.asarray(image_triangles, dtype=np.int64)
     image_corners = space.triangles[image // 2]
     position = np.argmax(image_corners == point_map[corner][:, None], axis=1)
     return 3 * image + side_opposite[position]

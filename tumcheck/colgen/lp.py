@@ -130,7 +130,7 @@ def solve_colgen(
     fixed = boundary.fixed_triangles
     orbits = None
     if symmetry and cost is None:
-        elements, _ = instance_group(space, rhs, fixed, costs.triangle, {})
+        elements, _ = instance_group(space, rhs, fixed, costs.triangle, {}, whole=False)
         orbits = MasterOrbits(fans, costs, elements) if elements else None
     run = dict(
         space=space,

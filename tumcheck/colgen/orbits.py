@@ -63,27 +63,42 @@ class SymmetryBroken(Exception):
 
 @dataclass
 class GroupElement:
-    """One map of the group: its name, its point map and orientation reversal, and the oriented triangle
-    permutation.
+    """One map of the group: its name, its point map and whether it reverses orientations.
 
-    The flag permutation follows from those two (:func:`tumcheck.lattice_maps.flag_map`); column generation
-    needs it only on the flags it meets (:meth:`flag_image`), the orbit LP on all of them (:attr:`flag_map`,
-    computed once).
+    Its triangle and flag permutations follow from those (:func:`tumcheck.lattice_maps.triangle_map`,
+    :func:`~tumcheck.lattice_maps.flag_map`).  Column generation needs them only on the triangles and flags
+    it meets (:meth:`triangle_image`, :meth:`flag_image`); the orbit LP on all of them (:attr:`triangle_map`,
+    :attr:`flag_map`, each computed once).
     """
 
     name: str
-    triangle_map: np.ndarray
     point_map: np.ndarray
+    reverse: bool
     checked: bool  # a generator, checked explicitly (the others are its compositions)
     space: TriangleSpace = field(repr=False, compare=False, default=None)
+    _triangles: np.ndarray | None = field(repr=False, compare=False, default=None)
     _flags: np.ndarray | None = field(repr=False, compare=False, default=None)
 
+    def triangle_image(self, triangles: np.ndarray) -> np.ndarray:
+        """The image of each of ``triangles`` (``-1`` where it is not in the dictionary)."""
+        triangles = np.asarray(triangles, dtype=np.int64)
+        if self._triangles is not None:
+            return self._triangles[triangles]
+        return triangle_map(self.space, self.point_map, self.reverse, triangles)
+
     def flag_image(self, flags: np.ndarray) -> np.ndarray:
-        """The image of each of ``flags``."""
+        """The image of each of ``flags`` (their triangles' images must be in the dictionary)."""
         flags = np.asarray(flags, dtype=np.int64)
         if self._flags is not None:
             return self._flags[flags]
-        return flag_map(self.space, self.point_map, self.triangle_map, flags)
+        return flag_map(self.space, self.point_map, None, flags, image_triangles=self.triangle_image(flags // 3))
+
+    @property
+    def triangle_map(self) -> np.ndarray:
+        """The oriented triangle permutation of the whole space."""
+        if self._triangles is None:
+            self._triangles = triangle_map(self.space, self.point_map, self.reverse)
+        return self._triangles
 
     @property
     def flag_map(self) -> np.ndarray:
@@ -94,67 +109,84 @@ class GroupElement:
 
 
 def instance_group(
-    space: TriangleSpace, rhs: np.ndarray, fixed: np.ndarray, triangle_cost: np.ndarray, dropped: dict[str, str]
+    space: TriangleSpace,
+    rhs: np.ndarray,
+    fixed: np.ndarray,
+    triangle_cost: np.ndarray,
+    dropped: dict[str, str],
+    whole: bool = True,
 ) -> tuple[list[GroupElement], dict[str, str]]:
     """The lattice maps that keep the instance's triangle data, closed under composition; and why the others fail.
 
     The boundary's flags and the fixed triangles are checked first, on their own (most maps fail there, and
-    cheaply); a map composed of kept ones gets its permutations by composition.
+    cheaply).  With ``whole`` every triangle's image and cost is checked too, and each kept map carries its
+    whole triangle permutation (a composed map's by composition).  Without it (column generation) only the
+    boundary is checked here: :class:`MasterOrbits` checks each triangle the master meets and raises
+    :class:`SymmetryBroken` on the first that breaks a map, so a space of millions of triangles is never
+    mapped whole for a region of a few thousand.
     """
     elements: list[GroupElement] = []
     rejected: dict[str, str] = {}
     accepted: list[tuple[np.ndarray, bool]] = []
     fixed_sorted = np.sort(fixed)
     boundary_flags = np.flatnonzero(rhs)
-    # (point map, reversal, triangle map) of the identity and of every kept map.
-    known = [(np.arange(len(space.points)), False, np.arange(space.n_oriented))]
+    # (point map, reversal, element) of every kept map, for compositions.
+    known: list[tuple[np.ndarray, bool, GroupElement]] = []
+    identity = np.arange(space.n_oriented)
     for name, point_map in lattice_maps(space).items():
         reverse = name.startswith("mirror")
         composed = any(reverse == r and np.array_equal(point_map, p) for p, r in accepted)
+        element = GroupElement(name, point_map, reverse, not composed, space)
         if composed:
-            factors = next(
-                (
-                    (a, b)
-                    for a in known
-                    for b in known
-                    if (a[1] != b[1]) == reverse and np.array_equal(a[0][b[0]], point_map)
-                ),
-                None,
-            )
-            if factors is None:
-                triangle_perm = triangle_map(space, point_map, reverse)
-            else:
-                (_, _, tri_a), (_, _, tri_b) = factors
-                triangle_perm = tri_a[tri_b]
+            if whole:
+                factors = next(
+                    (
+                        (a, b)
+                        for a in [(np.arange(len(space.points)), False, None), *known]
+                        for b in [(np.arange(len(space.points)), False, None), *known]
+                        if (a[1] != b[1]) == reverse and np.array_equal(a[0][b[0]], point_map)
+                    ),
+                    None,
+                )
+                if factors is not None:
+                    tri_a = identity if factors[0][2] is None else factors[0][2].triangle_map
+                    tri_b = identity if factors[1][2] is None else factors[1][2].triangle_map
+                    element._triangles = tri_a[tri_b]
         else:
             if name in dropped:
                 rejected[name] = dropped[name]
                 continue
             # The boundary's triangles alone first: most maps fail there.
             near = np.unique(np.concatenate([boundary_flags // 3, fixed]))
-            near_map = np.full(space.n_oriented, -1, dtype=np.int64)
-            near_map[near] = triangle_map(space, point_map, reverse, near)
-            if (near_map[near] < 0).any():
+            near_image = triangle_map(space, point_map, reverse, near)
+            if (near_image < 0).any():
                 rejected[name] = "a triangle's image is not in the dictionary"
                 continue
-            image = flag_map(space, point_map, near_map, boundary_flags)
+            image = flag_map(
+                space,
+                point_map,
+                None,
+                boundary_flags,
+                image_triangles=near_image[np.searchsorted(near, boundary_flags // 3)],
+            )
             if not np.array_equal(rhs[image], rhs[boundary_flags]):
                 rejected[name] = "the right-hand side is not invariant"
                 continue
-            if not np.array_equal(np.sort(near_map[fixed]), fixed_sorted):
+            if not np.array_equal(np.sort(near_image[np.searchsorted(near, fixed)]), fixed_sorted):
                 rejected[name] = "the fixed triangles are not invariant"
                 continue
-            triangle_perm = triangle_map(space, point_map, reverse)
-            if (triangle_perm < 0).any():
-                rejected[name] = "a triangle's image is not in the dictionary"
-                continue
-            if not np.array_equal(triangle_cost[triangle_perm], triangle_cost):
-                rejected[name] = "a triangle's cost is not invariant"
-                continue
+            if whole:
+                triangle_perm = element.triangle_map
+                if (triangle_perm < 0).any():
+                    rejected[name] = "a triangle's image is not in the dictionary"
+                    continue
+                if not np.array_equal(triangle_cost[triangle_perm], triangle_cost):
+                    rejected[name] = "a triangle's cost is not invariant"
+                    continue
             # A permutation that keeps r on its support keeps it everywhere.
             accepted = group_closure(accepted + [(point_map, reverse)])
-        known.append((point_map, reverse, triangle_perm))
-        elements.append(GroupElement(name, triangle_perm, point_map, not composed, space))
+        known.append((point_map, reverse, element))
+        elements.append(element)
     return elements, rejected
 
 
@@ -199,15 +231,30 @@ class MasterOrbits:
         self.order = len(elements) + 1
         self.names = [e.name for e in elements]
 
+    def images(self, triangles: np.ndarray) -> np.ndarray:
+        """The images of ``triangles`` under the identity and every element, one row each.
+
+        Raises :class:`SymmetryBroken` when an image is not in the dictionary or its cost differs, bit for bit.
+        """
+        triangles = np.asarray(triangles, dtype=np.int64)
+        rows = [triangles]
+        cost = self.costs.triangle
+        for element in self.elements:
+            image = element.triangle_image(triangles)
+            if (image < 0).any():
+                raise SymmetryBroken(element.name, "a triangle's image is not in the dictionary")
+            if not np.array_equal(cost[image], cost[triangles]):
+                raise SymmetryBroken(element.name, "a triangle's cost is not invariant")
+            rows.append(image)
+        return np.stack(rows)
+
     def close(self, triangles: np.ndarray) -> np.ndarray:
         """Every image of ``triangles``, sorted."""
-        triangles = np.asarray(triangles, dtype=np.int64)
-        return np.unique(np.concatenate([triangles] + [e.triangle_map[triangles] for e in self.elements]))
+        return np.unique(self.images(triangles))
 
     def triangle_orbits(self, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each triangle's orbit representative (the least id) and the orbit's size."""
-        triangles = np.asarray(triangles, dtype=np.int64)
-        return _orbit_of(np.stack([triangles] + [e.triangle_map[triangles] for e in self.elements]))
+        return _orbit_of(self.images(triangles))
 
     def flag_orbits(self, flags: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each flag's orbit representative (the least id: a flag of the triangle representative) and size."""
@@ -249,7 +296,7 @@ class MasterOrbits:
         """A vector over all ``n`` oriented triangles: each orbit member of ``triangles`` gets its value."""
         x = np.zeros(n)
         for element in [None, *self.elements]:
-            x[triangles if element is None else element.triangle_map[triangles]] = values
+            x[triangles if element is None else element.triangle_image(triangles)] = values
         return x
 
 
