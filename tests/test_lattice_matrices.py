@@ -153,3 +153,17 @@ def test_cli_bad_input_is_one_line(capsys):
     assert main(["build", "--shape", "1", "1", "1", "--max-edge-sq", "0"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "max_edge_sq" in err
+
+
+def test_oriented_ids_agree_with_oriented_id_on_every_rotation_and_reversal():
+    space = TriangleSpace(shape=(2, 1, 1), max_edge_sq=5)
+    vertices = space.oriented_vertices()
+    for rotation in ([0, 1, 2], [1, 2, 0], [2, 0, 1]):
+        assert space.oriented_ids(vertices[:, rotation]).tolist() == list(range(space.n_oriented))
+    reversed_ids = space.oriented_ids(vertices[:, [0, 2, 1]])
+    assert reversed_ids.tolist() == [space.oriented_id(v) for v in vertices[:, [0, 2, 1]]]
+    assert np.array_equal(reversed_ids, np.arange(space.n_oriented) ^ 1)
+    # Three collinear points and a repeated vertex are no triangles; neither is anything in an empty dictionary.
+    collinear = [space.point_id((0, 0, 0)), space.point_id((1, 0, 0)), space.point_id((2, 0, 0))]
+    assert space.oriented_ids([collinear, [0, 1, 1]]).tolist() == [-1, -1]
+    assert TriangleSpace(shape=(1, 1, 0), max_edge_sq=1).oriented_ids([[0, 1, 2]]).tolist() == [-1]

@@ -301,6 +301,27 @@ class TriangleSpace:
         rotated = v[start:] + v[:start]
         return 2 * t + (0 if rotated[1] == b else 1)
 
+    def oriented_ids(self, vertices: np.ndarray) -> np.ndarray:
+        """Ids of the oriented triangles with these cyclic vertex orders (point ids, shape ``(n, 3)``), ``-1``
+        for each that is not in the dictionary: the vectorized :meth:`oriented_id`.
+
+        >>> space = TriangleSpace((1, 1, 0), 2)
+        >>> t = space.oriented_vertices([0, 1])
+        >>> space.oriented_ids(np.vstack([t, t[:, [1, 2, 0]], [[0, 1, 1]]])).tolist()
+        [0, 1, 0, 1, -1]
+        """
+        vertices = np.asarray(vertices, dtype=np.int64).reshape(-1, 3)
+        if self.n_triangles == 0:
+            return np.full(len(vertices), -1, dtype=np.int64)
+        ordered = np.sort(vertices, axis=1)
+        keys = self._key3(ordered[:, 0], ordered[:, 1], ordered[:, 2])
+        position = np.minimum(np.searchsorted(self._triangle_keys, keys), self.n_triangles - 1)
+        found = self._triangle_keys[position] == keys
+        # Orientation 0 is a -> b -> c: the vertex after the smallest is the middle one.
+        smallest = np.argmin(vertices, axis=1)
+        after = vertices[np.arange(len(vertices)), (smallest + 1) % 3]
+        return np.where(found, 2 * position + (after != ordered[:, 1]), -1)
+
     def triangle_id(self, vertices: tuple[int, int, int]) -> int:
         """Id of the unoriented triangle with these vertex ids; ``KeyError`` if absent."""
         a, b, c = sorted(int(x) for x in vertices)

@@ -93,14 +93,7 @@ def triangle_map(
     vertices = point_map[space.oriented_vertices(oriented)]
     if reverse:
         vertices = vertices[:, [0, 2, 1]]
-    ordered = np.sort(vertices, axis=1)
-    keys = space._key3(ordered[:, 0], ordered[:, 1], ordered[:, 2])
-    position = np.minimum(np.searchsorted(space._triangle_keys, keys), space.n_triangles - 1)
-    found = space._triangle_keys[position] == keys
-    # Orientation 0 is a -> b -> c: the vertex after the smallest is the middle one.
-    smallest = np.argmin(vertices, axis=1)
-    after = vertices[np.arange(len(vertices)), (smallest + 1) % 3]
-    return np.where(found, 2 * position + (after != ordered[:, 1]), -1)
+    return space.oriented_ids(vertices)
 
 
 def flag_map(

@@ -269,7 +269,6 @@ def solve_orbit_lp(
         else:
             dropped.update(dict.fromkeys(lattice_maps(space), f"{name}: {reason}"))
     order = len(elements) + 1
-    check_memory(estimate_orbit_memory(space, order), max_memory)
     matrix, orbit_rhs, orbit_cost, lower, upper, row_orbit, row_sizes = _orbit_matrix(
         space, elements, reps, rhs, fixed, costs.triangle
     )
