@@ -233,7 +233,7 @@ def compare(
     peers=True,
     energy="willmore",
     repeats=1,
-    growth=(6, 2),
+    growth=(DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK),
     statistic="median",
     clp=True,
     extension="area",

@@ -40,6 +40,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_colgen import _peak_gb, add_growth_arguments, in_fresh_process, machine_load, with_cpu  # noqa: E402
 
+from tumcheck.colgen.region import DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK  # noqa: E402
+
 SMOOTH_HEMISPHERE = 2 * math.pi  # int ((k1 + k2) / 2)^2 dA over a round hemisphere, any radius
 
 
@@ -62,7 +64,7 @@ def _size(shape, m) -> int:
     return full_d_bytes(TriangleSpace(shape, m))["quadrangles"]
 
 
-def run_ilp_colgen(spec, shape, m, time_limit, growth=(6, 2)) -> dict:
+def run_ilp_colgen(spec, shape, m, time_limit, growth=(DEFAULT_FLAT_DEPTH, DEFAULT_PARTNERS_PER_LEAK)) -> dict:
     from tumcheck.boundary import parse_boundary
     from tumcheck.colgen import full_d_bytes, solve_ilp_colgen
     from tumcheck.lattice import TriangleSpace

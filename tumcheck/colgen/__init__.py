@@ -94,7 +94,7 @@ leak and nothing more), keeps it at 5,571 and 5,754: the region reaches two
 or three lattice steps beyond the square and then stops growing with the box.
 It takes more rounds (61 and 64 against 15), each a warm-started dual simplex
 of a master a few times smaller; no setting measured is fastest everywhere,
-and this one is within 1.4x of the fastest on each benchmark instance
+and this one is within 1.33x of the fastest on each benchmark instance
 (``bench/bench_colgen.py --growth-sweep``).  With an area term the extension
 prices those leaks: on the beyond-memory space ``(4, 4, 16)`` at
 ``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,

@@ -48,8 +48,8 @@ __all__ = [
 CANDIDATES = 8
 MAX_PARTNERS_PER_LEAK = CANDIDATES
 # The one default growth: the four cheapest partners of each leak, no flat continuation.  Measured against
-# five other settings on seven instances (README, performance table): within 1.4x of the fastest setting
-# everywhere, where flat continuation (6, 2) was up to 4.6x slower in boxes wider than the boundary.
+# seven other settings on seven instances (README, performance table): within 1.33x of the fastest setting
+# everywhere, where flat continuation (6, 2) was up to 4.47x slower in boxes wider than the boundary.
 DEFAULT_FLAT_DEPTH = 0
 DEFAULT_PARTNERS_PER_LEAK = 4
 
