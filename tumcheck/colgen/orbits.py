@@ -132,7 +132,6 @@ def instance_group(
     boundary_flags = np.flatnonzero(rhs)
     # (point map, reversal, element) of every kept map, for compositions.
     known: list[tuple[np.ndarray, bool, GroupElement]] = []
-    identity = np.arange(space.n_oriented)
     for name, point_map in lattice_maps(space).items():
         reverse = name.startswith("mirror")
         composed = any(reverse == r and np.array_equal(point_map, p) for p, r in accepted)
@@ -149,6 +148,7 @@ def instance_group(
                     None,
                 )
                 if factors is not None:
+                    identity = np.arange(space.n_oriented)
                     tri_a = identity if factors[0][2] is None else factors[0][2].triangle_map
                     tri_b = identity if factors[1][2] is None else factors[1][2].triangle_map
                     element._triangles = tri_a[tri_b]
