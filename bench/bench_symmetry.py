@@ -12,6 +12,8 @@ squares with conormal ``up``:
   built from the lattice, one quadrangle per orbit, without the full model,
   then the face and the certificate of its restricted model (the exact
   pricing of every other quadrangle included);
+* **sifted** -- the same with ``sifting`` (``--sift``, default 0.3): the orbit
+  LP starts from the cheapest orbit columns and prices the others in;
 * **HiGHS** -- its dual simplex on the full model (:func:`tumcheck.solve.solve_lp`)
   after the same build, with the same exact check and certificate.
 
@@ -25,6 +27,7 @@ Usage::
     python bench/bench_symmetry.py --only circle:5 --timeout 900
     python bench/bench_symmetry.py --repeats 3 --only circle:3 --max-edge-sq 5
     python bench/bench_symmetry.py --solvers orbits symmetric --only circle:4 --max-edge-sq 9
+    python bench/bench_symmetry.py --solvers sifted orbits --only circle:3 circle:4 --max-edge-sq 9
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ INSTANCES = [
 ]
 
 
-def run(solver: str, spec: str, shape, m: int) -> dict:
+def run(solver: str, spec: str, shape, m: int, sifting: float = 0.3) -> dict:
     from tumcheck.boundary import parse_boundary
     from tumcheck.lattice import TriangleSpace
     from tumcheck.optimality import optimality_certificate
@@ -64,11 +67,11 @@ def run(solver: str, spec: str, shape, m: int) -> dict:
     space = TriangleSpace(tuple(shape), m)
     boundary = parse_boundary(space, spec, "up")
     record = {"shape": list(shape), "max_edge_sq": m, "boundary": spec, "conormal": "up"}
-    if solver == "orbits":
+    if solver in ("orbits", "sifted"):
         from tumcheck.orbit_lp import solve_orbit_lp
 
         build = 0.0
-        result = solve_orbit_lp(space, boundary)
+        result = solve_orbit_lp(space, boundary, sifting=sifting if solver == "sifted" else None)
         record.update(method="orbits", quadrangle_ids=result.details["quadrangle_ids"].tolist())
         n_cols = space.n_oriented + result.details["dictionary_quadrangles"]
     else:
@@ -91,7 +94,7 @@ def run(solver: str, spec: str, shape, m: int) -> dict:
         "n_cols": n_cols,
     }
     details = getattr(result, "details", {})
-    for key in ("symmetries", "column_orbits", "row_orbits", "face_columns", "face_quadrangles"):
+    for key in ("symmetries", "column_orbits", "row_orbits", "face_columns", "face_quadrangles", "sifting"):
         if key in details:
             row[key] = details[key]
     for key in ("symmetries", "orbits", "orbit_lp", "face", "face_lp"):
@@ -107,8 +110,12 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=1, help="fresh runs per solver and instance (median)")
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds per run (the peer's bound)")
     parser.add_argument(
-        "--solvers", nargs="+", choices=["symmetric", "orbits", "highs"], default=["symmetric", "orbits", "highs"]
+        "--solvers",
+        nargs="+",
+        choices=["symmetric", "orbits", "sifted", "highs"],
+        default=["symmetric", "orbits", "highs"],
     )
+    parser.add_argument("--sift", type=float, default=0.3, help="the fraction the sifted orbit LP starts from")
     parser.add_argument("--json", help="write the numbers here (rewritten after every instance)")
     args = parser.parse_args(argv)
     rows = [
@@ -122,7 +129,7 @@ def main(argv=None) -> int:
         runs = {}
         for solver in args.solvers:
             got = [
-                in_fresh_process(with_cpu, run, solver, spec, shape, m, timeout=args.timeout)
+                in_fresh_process(with_cpu, run, solver, spec, shape, m, args.sift, timeout=args.timeout)
                 for _ in range(args.repeats)
             ]
             runs[solver] = got
@@ -147,11 +154,12 @@ def main(argv=None) -> int:
                 )
             else:
                 line += f"\n  {solver:<9} {got[0].get('status')} (timeout {args.timeout:g} s)"
-        for mine in ("symmetric", "orbits"):
+        for mine in ("symmetric", "orbits", "sifted"):
             if mine not in medians:
                 continue
             sym = next(g for g in runs[mine] if g.get("status") == "optimal")
-            peers = [p for p in ("highs", "symmetric") if p != mine and p in runs]
+            candidates = ("highs", "symmetric", "orbits") if mine == "sifted" else ("highs", "symmetric")
+            peers = [p for p in candidates if p != mine and p in runs]
             for peer_name in peers:
                 if peer_name in medians:
                     peer = next(g for g in runs[peer_name] if g.get("status") == "optimal")

@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 import tumcheck.orbit_lp
-from tumcheck.boundary import parse_boundary
+from tumcheck.boundary import parse_boundary, rhs_d
 from tumcheck.cli import main
 from tumcheck.colgen.costs import QuadrangleCosts
+from tumcheck.colgen.fans import EdgeFans
+from tumcheck.colgen.pricing import price_dictionary
 from tumcheck.errors import InputError
 from tumcheck.lattice import TriangleSpace
 from tumcheck.orbit_lp import estimate_orbit_memory, solve_orbit_lp
@@ -132,3 +134,57 @@ def test_options_the_orbit_methods_cannot_honour_are_one_line_before_anything_ru
     assert main([*argv, "--method", method, *option]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        ((4, 4, 2), 5, "circle:2", "up", "willmore", True),
+        ((4, 4, 2), 5, "rect:4x4", "inward", "willmore+area", False),
+        ((4, 2, 2), 5, "rect:4x2", "up", "willmore", True),
+    ],
+    ids=["rotations", "mirrors", "rectangle"],
+)
+@pytest.mark.parametrize("fraction", [0.3, 0.02], ids=["feasible-start", "infeasible-start"])
+def test_sifting_reaches_the_full_orbit_lps_optimum_from_its_cheapest_columns(case, fraction):
+    shape, max_edge_sq, boundary, conormal, energy, too_few_at_2_percent = case
+    space = TriangleSpace(shape, max_edge_sq)
+    bd = parse_boundary(space, boundary, conormal)
+    full = solve_orbit_lp(space, bd, energy)
+    sifted = solve_orbit_lp(space, bd, energy, sifting=fraction)
+    assert sifted.status == "optimal" and sifted.integrality.vertex_proved
+    assert abs(sifted.objective - full.objective) <= 1e-9 * max(1.0, full.objective)
+    record = sifted.details["sifting"]
+    assert sifted.details["column_orbits"] == full.details["column_orbits"]
+    assert 0 < record["start_columns"] < full.details["column_orbits"] == record["start_columns"] + record["held_back"]
+    assert record["entered"] <= record["held_back"]
+    # The symmetric dual it ends with proves the optimum over the whole dictionary: its Lagrangian bound, every
+    # column priced, is the objective (every held-back orbit prices out).
+    fans = EdgeFans(space)
+    costs = QuadrangleCosts(fans, energy)
+    priced = price_dictionary(fans, costs, sifted.dual, rhs_d(bd), bd.fixed_triangles, mode="full")
+    assert abs(priced.lagrangian_bound - full.objective) <= 1e-7 * max(1.0, full.objective)
+    # 2 % of the columns (and those at the conormal triangles) span no surface: they double until they do.
+    assert (record["infeasible_rounds"] > 0) == (fraction == 0.02 and too_few_at_2_percent)
+
+
+def test_sifting_is_refused_when_the_doubled_start_would_not_fit():
+    space = TriangleSpace((4, 4, 2), 5)
+    bd = parse_boundary(space, "circle:2", "up")
+    start = estimate_orbit_memory(space, 4, 0.02).gigabytes
+    assert estimate_orbit_memory(space, 4, 0.04).gigabytes > start + 1e-4
+    # The start fits, the doubled start (its infeasible first LP needs more columns) does not.
+    with pytest.raises(InputError, match="refusing to build"):
+        solve_orbit_lp(space, bd, sifting=0.02, max_memory=start + 1e-5)
+
+
+def test_a_sifted_answer_is_certified_and_bad_fractions_are_one_line(tmp_path, capsys):
+    argv = ["solve", "--shape", "4", "4", "2", "--max-edge-sq", "5", "--boundary", "circle:2", "--conormal", "up"]
+    assert main([*argv, "--method", "orbits", "--sift", "0.3", "--ilp", "--out", str(tmp_path)]) == 0
+    certificate = json.loads((tmp_path / "certificate.json").read_text())
+    assert certificate["optimal"] and main(["verify", str(tmp_path / "certificate.json")]) == 0
+    capsys.readouterr()
+    for bad in (["--method", "orbits", "--sift", "0"], ["--method", "orbits", "--sift", "1.5"], ["--sift", "0.3"]):
+        assert main([*argv, *bad]) == 2
+        captured = capsys.readouterr()
+        assert captured.out == "" and len(captured.err.strip().splitlines()) == 1 and "sift" in captured.err

@@ -43,6 +43,7 @@ def check_method_options(
     lp_method: str = "simplex",
     keep_basis: bool = False,
     colgen_options: dict | None = None,
+    sifting: float | None = None,
 ) -> None:
     """``InputError`` (one line) when ``method`` cannot honour the other options; nothing is built.
 
@@ -57,6 +58,12 @@ def check_method_options(
     """
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}: expected one of {', '.join(repr(m) for m in METHODS)}")
+    if sifting is not None and method != "orbits":
+        raise InputError(
+            "sifting starts the orbit LP built from the lattice from its cheapest columns: use it with method 'orbits'"
+        )
+    if sifting is not None and not 0.0 < sifting <= 1.0:
+        raise InputError(f"sifting {sifting!r}: the fraction of orbit columns to start from must be in (0, 1]")
     if method != "colgen" and colgen_options:
         option = next(iter(colgen_options))
         raise InputError(f"{option} steers column generation: use it with method 'colgen'")
@@ -82,6 +89,7 @@ def solve_by_method(
     progress: bool = False,
     verbose: bool = False,
     keep_basis: bool = False,
+    sifting: float | None = None,
     **colgen_options,
 ) -> SolveResult:
     """The LP (and with ``ilp`` the ILP) by ``method``; the other arguments as in :func:`tumcheck.solve.solve`.
@@ -93,15 +101,21 @@ def solve_by_method(
     with ``"orbits"``, :func:`tumcheck.orbit_lp.estimate_orbit_memory`);
     column generation builds only its region and ignores it.  ``verbose`` shows HiGHS's log on the full model.
     ``keep_basis`` keeps the full model's optimal basis on the LP result (for
-    :func:`tumcheck.faces.explore_face`).
+    :func:`tumcheck.faces.explore_face`).  ``sifting`` goes to
+    :func:`tumcheck.orbit_lp.solve_orbit_lp` (``"orbits"`` only).
     """
     check_method_options(
-        method, formulation=formulation, lp_method=lp_method, keep_basis=keep_basis, colgen_options=colgen_options
+        method,
+        formulation=formulation,
+        lp_method=lp_method,
+        keep_basis=keep_basis,
+        colgen_options=colgen_options,
+        sifting=sifting,
     )
     if method == "orbits":
         from tumcheck.orbit_lp import solve_orbit_lp
 
-        options = dict(drop_flat_folds=drop_flat_folds, time_limit=time_limit, max_memory=max_memory)
+        options = dict(drop_flat_folds=drop_flat_folds, time_limit=time_limit, max_memory=max_memory, sifting=sifting)
         return solve_orbit_lp(space, boundary, energy, ilp=ilp, progress=progress, verbose=verbose, **options)
     if method in ("highs", "symmetric"):
         full_model = _solve_symmetric if method == "symmetric" else solve

@@ -74,6 +74,7 @@ from tumcheck.solve import (
     check_integrality,
     check_memory,
     estimate_memory,
+    resolve_with_columns,
     solve_arrays,
 )
 from tumcheck.symmetry import FACE_TOLERANCE
@@ -89,24 +90,36 @@ _ORBIT_BASE = 150e6
 _ORBIT_PER_COLUMN = 620.0
 _ORBIT_PER_FLAG = 300.0
 _ORBIT_PER_ROW = 2500.0
+# A representative held back by sifting: its id, flags, cost and orbit size (34 B) and their share of the stream.
+_ORBIT_PER_WAITING_COLUMN = 40.0
+# An orbit column held back by sifting enters the LP when it prices below -SIFT_TOLERANCE.
+SIFT_TOLERANCE = 1e-9
 
 
-def estimate_orbit_memory(space: TriangleSpace, order: int | None = None) -> MemoryEstimate:
+def estimate_orbit_memory(
+    space: TriangleSpace, order: int | None = None, sifting: float | None = None
+) -> MemoryEstimate:
     """Expected peak memory of :func:`solve_orbit_lp` in ``space``, for a group of ``order`` maps.
 
     ``order`` defaults to the largest the box allows
     (:func:`tumcheck.lattice_maps.largest_group_order`): the least memory the
-    method can be expected to need.  Nothing is built: the counts are
+    method can be expected to need.  With ``sifting`` (the fraction of orbit
+    columns the LP starts from) the others cost only their stored
+    representatives.  Nothing is built: the counts are
     :func:`tumcheck.solve.estimate_memory`'s.
 
     >>> print(estimate_orbit_memory(TriangleSpace((8, 8, 4), 13)))
     2919288 rows x 108759828 columns, nnz 218492752: about 10.37 GB
+    >>> print(estimate_orbit_memory(TriangleSpace((8, 8, 4), 13), sifting=0.3))
+    2919288 rows x 108759828 columns, nnz 218492752: about 4.85 GB
     """
     order = largest_group_order(space) if order is None else max(int(order), 1)
+    fraction = 1.0 if sifting is None else float(sifting)
     full = estimate_memory(space)
+    per_column = _ORBIT_PER_COLUMN * fraction + _ORBIT_PER_WAITING_COLUMN * (1.0 - fraction)
     size = (
         _ORBIT_BASE
-        + _ORBIT_PER_COLUMN * full.n_cols / order
+        + per_column * full.n_cols / order
         + _ORBIT_PER_FLAG * full.n_rows
         + _ORBIT_PER_ROW * full.n_rows / order
     )
@@ -127,6 +140,33 @@ class _Representatives:
     plus_flag: np.ndarray
     minus_flag: np.ndarray
     cost: np.ndarray
+
+    def subset(self, mask: np.ndarray) -> _Representatives:
+        return _Representatives(
+            self.ids[mask], self.sizes[mask], self.plus_flag[mask], self.minus_flag[mask], self.cost[mask]
+        )
+
+
+def _held_back(reps: _Representatives, sifting: float, fixed: np.ndarray, n_oriented: int) -> np.ndarray:
+    """The representatives sifting holds back: all but the cheapest ``sifting`` fraction (ties at the cut kept)
+    and those on a flag of a fixed triangle (the conormal junctions, which every surface uses)."""
+    n = reps.cost.size
+    if sifting >= 1.0 or n == 0:
+        return np.zeros(n, dtype=bool)
+    k = min(max(int(np.ceil(sifting * n)) - 1, 0), n - 1)
+    cut = np.partition(reps.cost, k)[k]
+    at_fixed = np.zeros(n_oriented, dtype=bool)
+    at_fixed[fixed] = True
+    return (reps.cost > cut) & ~at_fixed[reps.plus_flag // 3] & ~at_fixed[reps.minus_flag // 3]
+
+
+def _quadrangle_entries(reps: _Representatives, row_orbit: np.ndarray, row_sizes: np.ndarray, first_column: int):
+    """The orbit LP's entries of the quadrangle orbit columns of ``reps``, numbered from ``first_column``: ``-|O| /
+    |R|`` on the row orbits of the representative's two flags (module docstring; duplicates are added later)."""
+    rows = row_orbit[np.stack([reps.plus_flag, reps.minus_flag], axis=1).ravel()]
+    # |O| / |R| are quotients of divisors of the group's order: powers of two here, exact in float64.
+    values = -np.repeat(reps.sizes.astype(np.float64), 2) / row_sizes[rows]
+    return rows, first_column + np.repeat(np.arange(reps.ids.size), 2), values
 
 
 def _representatives(fans, costs, elements, block_pairs, bar) -> _Representatives | tuple[str, str]:
@@ -173,17 +213,12 @@ def _orbit_matrix(space, elements, reps: _Representatives, rhs, fixed, triangle_
     triangle_rep = np.unique(triangle_orbit, return_index=True)[1]
     n_tri_orbits = len(triangle_rep)
     # Triangle orbit columns: +1 on the representative's three flags; quadrangle orbits: -1 on its two.
-    tri_rows = (3 * triangle_rep[:, None] + np.arange(3)).ravel()
+    tri_rows = row_orbit[(3 * triangle_rep[:, None] + np.arange(3)).ravel()]
     tri_cols = np.repeat(np.arange(n_tri_orbits), 3)
-    tri_size = np.repeat(triangle_sizes, 3)
-    quad_rows = np.stack([reps.plus_flag, reps.minus_flag], axis=1).ravel()
-    quad_cols = n_tri_orbits + np.repeat(np.arange(len(reps.ids)), 2)
-    quad_size = np.repeat(reps.sizes.astype(np.int64), 2)
-    rows = row_orbit[np.concatenate([tri_rows, quad_rows])]
-    sizes = np.concatenate([tri_size, quad_size])
-    signs = np.concatenate([np.ones(len(tri_rows)), -np.ones(len(quad_rows))])
-    # |O| / |R| are quotients of divisors of the group's order: powers of two here, exact in float64.
-    values = signs * sizes / row_sizes[rows]
+    tri_values = np.repeat(triangle_sizes, 3) / row_sizes[tri_rows]
+    quad_rows, quad_cols, quad_values = _quadrangle_entries(reps, row_orbit, row_sizes, n_tri_orbits)
+    rows = np.concatenate([tri_rows, quad_rows])
+    values = np.concatenate([tri_values, quad_values])
     n_cols = n_tri_orbits + len(reps.ids)
     matrix = sp.csc_array((values, (rows, np.concatenate([tri_cols, quad_cols]))), shape=(len(row_sizes), n_cols))
     matrix.sum_duplicates()
@@ -193,6 +228,70 @@ def _orbit_matrix(space, elements, reps: _Representatives, rhs, fixed, triangle_
     lower = np.concatenate([is_fixed[triangle_rep].astype(np.float64), np.zeros(len(reps.ids))])
     cost = np.concatenate([triangle_sizes * triangle_cost[triangle_rep], reps.sizes * reps.cost])
     return matrix, rhs[representative_row].astype(np.float64), cost, lower, np.ones(n_cols), row_orbit, row_sizes
+
+
+def _sift(
+    highs, waiting, state, row_orbit, row_sizes, fans, costs, rhs, fixed, remaining, block_pairs, progress, check
+):
+    """Sifting (:func:`solve_orbit_lp`): price the held-back orbits in until none prices below ``-SIFT_TOLERANCE``.
+
+    An infeasible start takes the cheapest held-back orbits, as many as the LP
+    holds, and again until it is feasible or nothing is held back;
+    ``check(fraction)`` refuses (``InputError``) a fraction of the orbit
+    columns that would not fit.  Returns the LP's last ``(status, message,
+    objective, orbit dual)``, the simplex iterations of the re-solves and the
+    rounds' record.
+    """
+    status, message, objective, y_orbit = state
+    in_lp = highs.getNumCol()
+    total = in_lp + waiting.ids.size
+    record = {"rounds": 0, "entered": 0, "iterations": 0, "pricing_seconds": 0.0, "infeasible_rounds": 0}
+    while waiting.ids.size and status in ("optimal", "infeasible"):
+        if status == "infeasible":
+            # The cheap columns span no surface (yet): double them, the cheapest held-back orbits first.
+            take = min(in_lp, waiting.ids.size)
+            check((in_lp + take) / total)
+            entering = np.zeros(waiting.ids.size, dtype=bool)
+            entering[np.argpartition(waiting.cost, take - 1)[:take]] = True
+            record["infeasible_rounds"] += 1
+        else:
+            t0 = time.perf_counter()
+            dual = (y_orbit / row_sizes)[row_orbit]
+            priced = price_dictionary(
+                fans,
+                costs,
+                dual,
+                rhs,
+                fixed,
+                threshold=-SIFT_TOLERANCE,
+                mode="exact",
+                limit=None,
+                block_pairs=block_pairs,
+            )
+            # The dual is constant on orbits and the costs invariant: a negative orbit's representative is listed.
+            entering = np.isin(waiting.ids, priced.negative_quadrangles)
+            record["pricing_seconds"] += time.perf_counter() - t0
+            if not entering.any():
+                break
+        in_lp += int(entering.sum())
+        enter, waiting = waiting.subset(entering), waiting.subset(~entering)
+        rows, cols, values = _quadrangle_entries(enter, row_orbit, row_sizes, 0)
+        columns = sp.csc_array((values, (rows, cols)), shape=(len(row_sizes), enter.ids.size))
+        columns.sum_duplicates()
+        record["rounds"] += 1
+        record["entered"] += int(enter.ids.size)
+        status, message, objective, _, y_orbit, iterations, _ = resolve_with_columns(
+            highs,
+            columns,
+            enter.sizes * enter.cost,
+            np.zeros(enter.ids.size),
+            np.ones(enter.ids.size),
+            time_limit=remaining(),
+            label=f"HiGHS dual simplex, sifting round {record['rounds']}: {enter.ids.size:,} orbit columns priced in",
+            progress=progress,
+        )
+        record["iterations"] += iterations
+    return status, message, objective, y_orbit, record["iterations"], record
 
 
 def solve_orbit_lp(
@@ -209,6 +308,7 @@ def solve_orbit_lp(
     tol: float = DEFAULT_TOLERANCE,
     max_memory: float | None = None,
     block_pairs: int = DEFAULT_BLOCK_PAIRS,
+    sifting: float | None = None,
 ) -> OrbitLPResult:
     """The LP relaxation (9) through its orbit LP built from the lattice, then its optimal face (module docstring).
 
@@ -222,12 +322,23 @@ def solve_orbit_lp(
     says so).  A time limit returns the orbit LP's symmetric dual (a bound) with
     status ``"time_limit"``.  ``max_memory`` (GB) refuses, with
     :func:`estimate_orbit_memory`'s estimate, a space that would not fit.
+
+    ``sifting`` (a fraction in ``(0, 1]``) starts the orbit LP from the
+    cheapest of the orbit columns (that fraction of them, and every one on a
+    flag of a fixed triangle) and holds the others back: each round prices the
+    whole dictionary with the LP's symmetric dual, and the held-back orbits
+    priced below ``-SIFT_TOLERANCE`` enter (all of them if the start is
+    infeasible), until none does.  The LP is then the full orbit LP's optimum
+    (every held-back column prices out), and the face and its certificate are
+    what they are without sifting: nothing of the proof depends on it.
     """
     from tumcheck.boundary import rhs_d
 
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
-    check_memory(estimate_orbit_memory(space), max_memory)
+    if sifting is not None and not 0.0 < sifting <= 1.0:
+        raise InputError(f"sifting {sifting!r}: the fraction of orbit columns to start from must be in (0, 1]")
+    check_memory(estimate_orbit_memory(space, sifting=sifting), max_memory)
     start = time.perf_counter()
 
     def remaining() -> float | None:
@@ -243,7 +354,7 @@ def solve_orbit_lp(
         elements, rejected = instance_group(space, rhs, fixed, costs.triangle, dropped)
         # The stream below can only drop maps: the group kept by the triangle data bounds the memory from below
         # already, so a space too large for it is refused before the stream, not after it.
-        check_memory(estimate_orbit_memory(space, len(elements) + 1), max_memory)
+        check_memory(estimate_orbit_memory(space, len(elements) + 1, sifting), max_memory)
         bar = None
         if progress:
             from tqdm import tqdm
@@ -269,16 +380,22 @@ def solve_orbit_lp(
         else:
             dropped.update(dict.fromkeys(lattice_maps(space), f"{name}: {reason}"))
     order = len(elements) + 1
+    held = _held_back(reps, 1.0 if sifting is None else sifting, fixed, space.n_oriented)
+    waiting = reps.subset(held)
+    if held.any():
+        reps = reps.subset(~held)
+    del held
     matrix, orbit_rhs, orbit_cost, lower, upper, row_orbit, row_sizes = _orbit_matrix(
         space, elements, reps, rhs, fixed, costs.triangle
     )
+    n_column_orbits = int(matrix.shape[1] + waiting.ids.size)
     timings["orbits"] = time.perf_counter() - start
     names = [e.name for e in elements]
     details: dict = {
         "symmetries": names,
         "rejected_symmetries": rejected,
         "row_orbits": int(len(row_sizes)),
-        "column_orbits": int(matrix.shape[1]),
+        "column_orbits": n_column_orbits,
         "dictionary_quadrangles": int(fans.n_quadrangles),
     }
     method = (
@@ -296,10 +413,31 @@ def solve_orbit_lp(
         label=f"HiGHS dual simplex, orbit LP of {matrix.shape[1]:,} columns",
         progress=progress,
     )
+    start_columns = int(matrix.shape[1])
+    del matrix, reps, _, orbit_cost, lower, upper  # HiGHS holds its own copy
+    if sifting is not None:
+        sifted = {"fraction": float(sifting), "start_columns": start_columns, "held_back": int(waiting.ids.size)}
+        status, message, objective, y_orbit, sifted_iterations, sifted_rounds = _sift(
+            orbit_highs,
+            waiting,
+            (status, message, objective, y_orbit),
+            row_orbit,
+            row_sizes,
+            fans,
+            costs,
+            rhs,
+            fixed,
+            remaining,
+            block_pairs,
+            progress,
+            lambda fraction: check_memory(estimate_orbit_memory(space, order, fraction), max_memory),
+        )
+        iterations += sifted_iterations
+        details["sifting"] = {**sifted, **sifted_rounds}
     timings["orbit_lp"] = time.perf_counter() - t0
     details.update(orbit_objective=objective, orbit_iterations=iterations)
     # HiGHS's orbit LP is the largest thing held: free it before the face is priced and solved.
-    del matrix, reps, orbit_highs, _, orbit_cost, lower, upper
+    del orbit_highs, waiting
     dual = None if y_orbit is None else (y_orbit / row_sizes)[row_orbit]
     if status != "optimal":
         empty = np.zeros(0, dtype=np.int64)

@@ -85,6 +85,13 @@ def _add_solve(sub) -> None:
         action="store_true",
         help="colgen: the plain master, not the master on the orbits of the instance's lattice symmetries",
     )
+    p.add_argument(
+        "--sift",
+        type=float,
+        metavar="F",
+        help="orbits: start the orbit LP from the cheapest fraction F (0 < F <= 1) of its orbit columns and price "
+        "the others in as the LP's dual asks for them (sifting; less memory, same proof; default: every column)",
+    )
     p.add_argument("--time-limit", type=float, metavar="S", help="seconds for the whole run (build + solves)")
     _add_memory_option(p)
     p.add_argument("--no-gap", action="store_true", help="do not solve the ILP when the LP optimum is fractional")
@@ -124,6 +131,7 @@ def _run_solve(args) -> int:
     from tumcheck.solve import check_memory, estimate_memory
 
     space = TriangleSpace(tuple(args.shape), args.max_edge_sq)
+    check_method_options(args.method, sifting=args.sift)
     if args.method == "symmetric":
         from tumcheck.symmetry import estimate_symmetric_memory
 
@@ -132,7 +140,7 @@ def _run_solve(args) -> int:
     elif args.method == "orbits":
         from tumcheck.orbit_lp import estimate_orbit_memory
 
-        estimate = estimate_orbit_memory(space)  # checked again once the group is known
+        estimate = estimate_orbit_memory(space, sifting=args.sift)  # checked again once the group is known
     else:
         estimate = estimate_memory(space, args.formulation, ilp=args.ilp)
     max_memory = _memory_limit(args)
@@ -186,6 +194,7 @@ def _run_solve(args) -> int:
         gap=not args.no_gap,
         max_memory=max_memory,
         progress=progress,
+        sifting=args.sift,
         **growth,
     )
     print(result.summary())

@@ -67,6 +67,7 @@ from tumcheck.solve.exact import DEFAULT_TOLERANCE as DEFAULT_TOLERANCE
 from tumcheck.solve.exact import ExactSolution, IntegralityReport, check_integrality, exact_duals, exact_solve
 from tumcheck.solve.highs import load_model as load_model
 from tumcheck.solve.highs import new_highs as new_highs
+from tumcheck.solve.highs import resolve_with_columns as resolve_with_columns
 from tumcheck.solve.highs import run_interruptibly as run_interruptibly
 from tumcheck.solve.highs import set_basis, show_solver_log
 from tumcheck.solve.highs import solve_arrays as solve_arrays

@@ -267,6 +267,26 @@ def solve_arrays(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label,
     highs = new_highs(verbose, time_limit)
     empty_i, empty_f = np.zeros(0, dtype=np.int32), np.zeros(0)
     highs.addRows(len(rhs), rhs, rhs, 0, empty_i, empty_i, empty_f)
+    _add_columns(highs, matrix, cost, lower, upper)
+    for option, value in (("presolve", "off"), ("solver", "simplex"), ("simplex_strategy", 1)):
+        highs.setOptionValue(option, value)
+    return _run_arrays(highs, label, progress)
+
+
+def resolve_with_columns(highs, matrix, cost, lower, upper, *, time_limit, label, progress):
+    """Add the columns of ``matrix`` (CSC, one row per row of ``highs``) and re-solve from the current basis.
+
+    ``highs`` comes from :func:`solve_arrays`; ``time_limit`` counts from this call.  Returns what
+    :func:`solve_arrays` returns, with this solve's simplex iterations.
+    """
+    _add_columns(highs, matrix, cost, lower, upper)
+    # HiGHS compares its limit with the run time accumulated over every run of the instance.
+    limit = np.inf if time_limit is None else highs.getRunTime() + max(float(time_limit), 0.0)
+    highs.setOptionValue("time_limit", float(limit))
+    return _run_arrays(highs, label, progress)
+
+
+def _add_columns(highs, matrix, cost, lower, upper) -> None:
     highs.addCols(
         len(cost),
         np.asarray(cost, dtype=np.float64),
@@ -277,8 +297,9 @@ def solve_arrays(matrix, rhs, cost, lower, upper, *, time_limit, verbose, label,
         matrix.indices.astype(np.int32),
         matrix.data.astype(np.float64),
     )
-    for option, value in (("presolve", "off"), ("solver", "simplex"), ("simplex_strategy", 1)):
-        highs.setOptionValue(option, value)
+
+
+def _run_arrays(highs, label, progress):
     run_interruptibly(highs, label if progress else None)
     status, message = _status(highs)
     info = highs.getInfo()
