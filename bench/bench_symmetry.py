@@ -12,7 +12,7 @@ squares with conormal ``up``:
   built from the lattice, one quadrangle per orbit, without the full model,
   then the face and the certificate of its restricted model (the exact
   pricing of every other quadrangle included);
-* **sifted** -- the same with ``sifting`` (``--sift``, default 0.3): the orbit
+* **sifted** -- the same with ``sifting`` (``--sift``, default 0.5): the orbit
   LP starts from the cheapest orbit columns and prices the others in;
 * **HiGHS** -- its dual simplex on the full model (:func:`tumcheck.solve.solve_lp`)
   after the same build, with the same exact check and certificate.
@@ -27,7 +27,8 @@ Usage::
     python bench/bench_symmetry.py --only circle:5 --timeout 900
     python bench/bench_symmetry.py --repeats 3 --only circle:3 --max-edge-sq 5
     python bench/bench_symmetry.py --solvers orbits symmetric --only circle:4 --max-edge-sq 9
-    python bench/bench_symmetry.py --solvers sifted orbits --only circle:3 circle:4 --max-edge-sq 9
+    python bench/bench_symmetry.py --solvers sifted orbits --max-edge-sq 5 9 13
+    python bench/bench_symmetry.py --solvers sifted orbits --instance 8,8,4:9:circle:4
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ INSTANCES = [
 ]
 
 
-def run(solver: str, spec: str, shape, m: int, sifting: float = 0.3) -> dict:
+def run(solver: str, spec: str, shape, m: int, sifting: float = 0.5) -> dict:
     from tumcheck.boundary import parse_boundary
     from tumcheck.lattice import TriangleSpace
     from tumcheck.optimality import optimality_certificate
@@ -106,6 +107,12 @@ def run(solver: str, spec: str, shape, m: int, sifting: float = 0.3) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="+", help="boundary specs to run, e.g. circle:2 rect:4x4")
+    parser.add_argument(
+        "--instance",
+        action="append",
+        metavar="NX,NY,NZ:M:SPEC",
+        help="run this instance instead of the list (repeatable), e.g. 8,8,4:9:circle:4",
+    )
     parser.add_argument("--max-edge-sq", type=int, nargs="+", help="only these max_edge_sq")
     parser.add_argument("--repeats", type=int, default=1, help="fresh runs per solver and instance (median)")
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds per run (the peer's bound)")
@@ -115,7 +122,7 @@ def main(argv=None) -> int:
         choices=["symmetric", "orbits", "sifted", "highs"],
         default=["symmetric", "orbits", "highs"],
     )
-    parser.add_argument("--sift", type=float, default=0.3, help="the fraction the sifted orbit LP starts from")
+    parser.add_argument("--sift", type=float, default=0.5, help="the fraction the sifted orbit LP starts from")
     parser.add_argument("--json", help="write the numbers here (rewritten after every instance)")
     args = parser.parse_args(argv)
     rows = [
@@ -123,6 +130,11 @@ def main(argv=None) -> int:
         for r in INSTANCES
         if (not args.only or r[0] in args.only) and (not args.max_edge_sq or r[2] in args.max_edge_sq)
     ]
+    if args.instance:
+        rows = []
+        for text in args.instance:
+            shape, m, spec = text.split(":", 2)
+            rows.append((spec, tuple(int(n) for n in shape.split(",")), int(m)))
     print(machine_load())
     records = []
     for spec, shape, m in rows:

@@ -180,7 +180,7 @@ def test_sifting_is_refused_when_the_doubled_start_would_not_fit():
 
 def test_a_sifted_answer_is_certified_and_bad_fractions_are_one_line(tmp_path, capsys):
     argv = ["solve", "--shape", "4", "4", "2", "--max-edge-sq", "5", "--boundary", "circle:2", "--conormal", "up"]
-    assert main([*argv, "--method", "orbits", "--sift", "0.3", "--ilp", "--out", str(tmp_path)]) == 0
+    assert main([*argv, "--method", "orbits", "--sift", "--ilp", "--out", str(tmp_path)]) == 0  # the default fraction
     certificate = json.loads((tmp_path / "certificate.json").read_text())
     assert certificate["optimal"] and main(["verify", str(tmp_path / "certificate.json")]) == 0
     capsys.readouterr()

@@ -40,6 +40,20 @@ Memory grows with the orbits, not the dictionary
 (:func:`estimate_orbit_memory`); time with the dictionary, streamed once for
 the orbits and once for the face.
 
+**Sifting** (``sifting=F``; Bixby, Gregory, Lustig, Marsten and Shanno,
+*Oper. Res.* 40, 1992: sifting, for LPs with far more columns than rows)
+holds back all but the cheapest fraction ``F`` of the orbit columns (those on
+a flag of a fixed triangle always stay in).  Most quadrangles bend sharply
+and cost more than an optimal dual lets them pay (at ``circle:3`` with
+``max_edge_sq`` 9, 46 % cost more than 2 and 12 of those price negative under
+the orbit LP's optimal dual), so the LP on the cheap ones reaches the same
+optimum once every held-back orbit prices out: each round prices the whole
+dictionary with the symmetric dual (the same streamed pricing) and lets in
+the orbits below ``-SIFT_TOLERANCE``; an infeasible start takes twice the
+columns.  Only the held-back representatives (ids, flags, costs) are kept.
+The proof does not depend on any of this: the face and the certificate
+come from the final dual as above.
+
 >>> from tumcheck.boundary import parse_boundary
 >>> from tumcheck.lattice import TriangleSpace
 >>> space = TriangleSpace((4, 4, 2), 5)
@@ -79,7 +93,7 @@ from tumcheck.solve import (
 )
 from tumcheck.symmetry import FACE_TOLERANCE
 
-__all__ = ["OrbitLPResult", "estimate_orbit_memory", "solve_orbit_lp"]
+__all__ = ["DEFAULT_SIFTING", "OrbitLPResult", "estimate_orbit_memory", "solve_orbit_lp"]
 
 # Per orbit column: the representatives' arrays, the orbit matrix and HiGHS on the orbit LP; per flag of the
 # whole space: the fans, the flag orbits and the spread dual; per orbit row, HiGHS's 2,500 B of symmetry.py.
@@ -94,6 +108,8 @@ _ORBIT_PER_ROW = 2500.0
 _ORBIT_PER_WAITING_COLUMN = 40.0
 # An orbit column held back by sifting enters the LP when it prices below -SIFT_TOLERANCE.
 SIFT_TOLERANCE = 1e-9
+# The fraction ``--sift`` starts from: 0.3 left the coarse hemispheres (max_edge_sq 5) without their optimum.
+DEFAULT_SIFTING = 0.5
 
 
 def estimate_orbit_memory(

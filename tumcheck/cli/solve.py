@@ -13,6 +13,7 @@ import numpy as np
 
 from tumcheck.cli.common import _add_memory_option, _add_space_options, _memory_limit
 from tumcheck.instances import RESTRICTED_METHODS
+from tumcheck.orbit_lp import DEFAULT_SIFTING
 
 _AUTO_PROGRESS_COLUMNS = 200_000
 
@@ -88,9 +89,12 @@ def _add_solve(sub) -> None:
     p.add_argument(
         "--sift",
         type=float,
+        nargs="?",
+        const=DEFAULT_SIFTING,
         metavar="F",
-        help="orbits: start the orbit LP from the cheapest fraction F (0 < F <= 1) of its orbit columns and price "
-        "the others in as the LP's dual asks for them (sifting; less memory, same proof; default: every column)",
+        help="orbits: start the orbit LP from the cheapest fraction F (0 < F <= 1; default "
+        f"{DEFAULT_SIFTING:g}) of its orbit columns and price the others in as its dual asks for them (sifting: "
+        "less memory, the same proof; default: every column from the start)",
     )
     p.add_argument("--time-limit", type=float, metavar="S", help="seconds for the whole run (build + solves)")
     _add_memory_option(p)
