@@ -62,8 +62,10 @@ def check_method_options(
         raise InputError(
             "sifting starts the orbit LP built from the lattice from its cheapest columns: use it with method 'orbits'"
         )
-    if sifting is not None and not 0.0 < sifting <= 1.0:
-        raise InputError(f"sifting {sifting!r}: the fraction of orbit columns to start from must be in (0, 1]")
+    if sifting is not None:
+        from tumcheck.orbit_lp import check_sifting
+
+        check_sifting(sifting)
     if method != "colgen" and colgen_options:
         option = next(iter(colgen_options))
         raise InputError(f"{option} steers column generation: use it with method 'colgen'")

@@ -93,7 +93,7 @@ from tumcheck.solve import (
 )
 from tumcheck.symmetry import FACE_TOLERANCE
 
-__all__ = ["DEFAULT_SIFTING", "OrbitLPResult", "estimate_orbit_memory", "solve_orbit_lp"]
+__all__ = ["DEFAULT_SIFTING", "OrbitLPResult", "check_sifting", "estimate_orbit_memory", "solve_orbit_lp"]
 
 # Per orbit column: the representatives' arrays, the orbit matrix and HiGHS on the orbit LP; per flag of the
 # whole space: the fans, the flag orbits and the spread dual; per orbit row, HiGHS's 2,500 B of symmetry.py.
@@ -110,6 +110,12 @@ _ORBIT_PER_WAITING_COLUMN = 40.0
 SIFT_TOLERANCE = 1e-9
 # The fraction ``--sift`` starts from: 0.3 left the coarse hemispheres (max_edge_sq 5) without their optimum.
 DEFAULT_SIFTING = 0.5
+
+
+def check_sifting(sifting: float | None) -> None:
+    """``InputError`` (one line) unless ``sifting`` is ``None`` or a fraction in ``(0, 1]``."""
+    if sifting is not None and not 0.0 < sifting <= 1.0:
+        raise InputError(f"sifting {sifting!r}: the fraction of orbit columns to start from must be in (0, 1]")
 
 
 def estimate_orbit_memory(
@@ -352,8 +358,7 @@ def solve_orbit_lp(
 
     if boundary.space != space:
         raise InputError(f"boundary {boundary.name!r} belongs to {boundary.space}, not to {space}")
-    if sifting is not None and not 0.0 < sifting <= 1.0:
-        raise InputError(f"sifting {sifting!r}: the fraction of orbit columns to start from must be in (0, 1]")
+    check_sifting(sifting)
     check_memory(estimate_orbit_memory(space, sifting=sifting), max_memory)
     start = time.perf_counter()
 
