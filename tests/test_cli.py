@@ -2,6 +2,7 @@
 Ctrl-C, help texts, and labels that cost nothing until read."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -201,3 +202,14 @@ def test_verbose_anywhere_switches_the_solver_log(monkeypatch, capsys):
     monkeypatch.setattr(tumcheck.solve.highs, "_SOLVER_LOG", False)
     assert main(["build", *SMALL]) == 0
     assert tumcheck.solve.highs._SOLVER_LOG is False
+
+
+def test_progress_bars_redraw_rarely_when_stderr_is_a_file(monkeypatch, capsys):
+    # tqdm reads TQDM_MININTERVAL when first imported; a log file keeps every redraw, so the CLI asks for few.
+    monkeypatch.setenv("TQDM_MININTERVAL", "")  # recorded, so that the teardown restores the session's value
+    monkeypatch.delenv("TQDM_MININTERVAL")
+    assert main(["build", "--shape", "1", "1", "0", "--max-edge-sq", "2", "--matrix", "B"]) == 0
+    assert os.environ["TQDM_MININTERVAL"] == "30"
+    monkeypatch.setenv("TQDM_MININTERVAL", "2")  # the user's own setting wins
+    assert main(["build", "--shape", "1", "1", "0", "--max-edge-sq", "2", "--matrix", "B"]) == 0
+    assert os.environ["TQDM_MININTERVAL"] == "2"

@@ -150,6 +150,16 @@ def test_exact_vertex_proof_on_an_odd_cycle():
     assert ilp.status == "optimal" and ilp.integrality.integral
     assert np.array_equal(np.round(ilp.x), [0, 0, 1, 1])
     assert abs(gap.lp_objective - 1.5) < 1e-9 and abs(gap.ilp_objective - 6.0) < 1e-9 and gap.proven
+    assert gap.lp_fractional == 3 and "LP 1.5 (" in str(gap) and ", 3 fractional entries)" in str(gap)
+
+
+def test_a_gap_report_without_an_lp_point_says_what_stopped_and_invents_no_counts():
+    from tumcheck.solve.result import GapReport
+
+    stopped = GapReport(None, None, "time_limit", "time_limit", 60.5, 60.5, None, None, False)
+    text = str(stopped)
+    assert text.startswith("integrality gap: LP time_limit (60.50 s), ILP time_limit (60.50 s, not proven)")
+    assert "fractional" not in text and "nodes" not in text and "None" not in text and text.endswith("gap n/a")
 
 
 def test_non_vertex_point_is_not_called_a_vertex():

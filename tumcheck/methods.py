@@ -151,7 +151,7 @@ def solve_by_method(
         integer.status,
         integer.timings.get("lp", integer.timings.get("total", 0.0)),
         integer.timings.get("total", 0.0),
-        len(lp.integrality.fractional) if lp is not None else 0,
+        len(lp.integrality.fractional) if lp is not None and lp.integrality else details.get("lp_fractional"),
         integer.mip["nodes"] if integer.mip else None,
         integer.status == "optimal" and bool(integer.integrality and integer.integrality.integral),
     )

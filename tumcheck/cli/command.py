@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -70,6 +71,10 @@ def _add_verbose_everywhere(parser: argparse.ArgumentParser) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if not sys.stderr.isatty():
+        # In a log file every redraw of a progress bar stays as text: redraw there at most every 30 s (tqdm reads
+        # TQDM_* defaults when it is first imported, which the subcommands do lazily).
+        os.environ.setdefault("TQDM_MININTERVAL", "30")
     if getattr(args, "verbose", False):
         from tumcheck.solve import show_solver_log
 

@@ -195,6 +195,7 @@ def solve_ilp_colgen(
         return lp
     lagrangian = lp.details["final_pricing"]["lagrangian_bound"]
     details["lagrangian_bound"] = lagrangian
+    details["lp_fractional"] = len(lp.integrality.fractional)
     if lp.integrality.integral:
         details.update(proof="the LP optimum is integral (exact check), so it solves the ILP", gap_closed=None)
         lp.details.update(details)

@@ -91,7 +91,7 @@ def integrality_gap(
     if lp is None:
         lp = solve_lp(model, progress=progress, verbose=verbose)
     ilp = solve_ilp(model, time_limit=time_limit, mip_gap=0.0, progress=progress, verbose=verbose)
-    fractional = len(lp.integrality.fractional) if lp.integrality else 0
+    fractional = len(lp.integrality.fractional) if lp.integrality else None
     report = GapReport(
         lp.objective,
         ilp.objective,

@@ -86,7 +86,7 @@ class GapReport:
     ilp_status: str
     lp_time: float
     ilp_time: float
-    lp_fractional: int
+    lp_fractional: int | None  # None: no LP point was checked
     ilp_nodes: int | None
     proven: bool
 
@@ -118,11 +118,15 @@ class GapReport:
         }
 
     def __str__(self) -> str:
-        lp = "n/a" if self.lp_objective is None else f"{self.lp_objective:.10g}"
-        ilp = "n/a" if self.ilp_objective is None else f"{self.ilp_objective:.10g}"
+        lp = self.lp_status if self.lp_objective is None else f"{self.lp_objective:.10g}"
+        ilp = self.ilp_status if self.ilp_objective is None else f"{self.ilp_objective:.10g}"
         gap = "n/a" if self.absolute is None else f"{self.absolute:.6g} (relative {self.relative:.3g})"
-        proof = "proven optimal" if self.proven else f"ILP {self.ilp_status}, not proven"
+        proof = "proven optimal" if self.proven else "not proven"
+        if not self.proven and self.ilp_objective is not None:
+            proof = f"ILP {self.ilp_status}, not proven"
+        fractional = "" if self.lp_fractional is None else f", {self.lp_fractional} fractional entries"
+        nodes = "" if self.ilp_nodes is None else f", {self.ilp_nodes} nodes"
         return (
-            f"integrality gap: LP {lp} ({self.lp_time:.2f} s, {self.lp_fractional} fractional entries), "
-            f"ILP {ilp} ({self.ilp_time:.2f} s, {self.ilp_nodes} nodes, {proof}): gap {gap}"
+            f"integrality gap: LP {lp} ({self.lp_time:.2f} s{fractional}), "
+            f"ILP {ilp} ({self.ilp_time:.2f} s{nodes}, {proof}): gap {gap}"
         )
