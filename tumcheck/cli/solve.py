@@ -96,7 +96,12 @@ def _add_solve(sub) -> None:
         f"{DEFAULT_SIFTING:g}) of its orbit columns and price the others in as its dual asks for them (sifting: "
         "less memory, the same proof; default: every column from the start)",
     )
-    p.add_argument("--time-limit", type=float, metavar="S", help="seconds for the whole run (build + solves)")
+    p.add_argument(
+        "--time-limit",
+        type=float,
+        metavar="S",
+        help="seconds for the build and the solves (the exact certificate of their answer or bound comes after)",
+    )
     _add_memory_option(p)
     p.add_argument("--no-gap", action="store_true", help="do not solve the ILP when the LP optimum is fractional")
     p.add_argument(
