@@ -213,3 +213,19 @@ def test_progress_bars_redraw_rarely_when_stderr_is_a_file(monkeypatch, capsys):
     monkeypatch.setenv("TQDM_MININTERVAL", "2")  # the user's own setting wins
     assert main(["build", "--shape", "1", "1", "0", "--max-edge-sq", "2", "--matrix", "B"]) == 0
     assert os.environ["TQDM_MININTERVAL"] == "2"
+
+
+def test_a_log_file_gets_a_few_redraws_of_column_generations_bar_not_one_per_round():
+    env = {key: value for key, value in os.environ.items() if key != "TQDM_MININTERVAL"}
+    args = ["solve", "--shape", "4", "4", "2", "--max-edge-sq", "5", "--boundary", "rect:4x4", "--conormal", "up"]
+    run = subprocess.run(
+        [sys.executable, "-m", "tumcheck.cli", *args, "--method", "colgen", "--progress"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    rounds = int(run.stdout.split("optimal: ")[1].split(" rounds")[0])
+    redraws = run.stderr.replace("\r", "\n").count("row/column generation:")
+    assert rounds >= 10 and 1 <= redraws <= 3, (rounds, redraws)

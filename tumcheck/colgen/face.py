@@ -154,8 +154,8 @@ def explore_colgen_face(
     try:
         for rounds in range(1, max_rounds + 1):
             if bar is not None:
+                bar.set_postfix_str(f"{added} quadrangles added", refresh=False)
                 bar.update(1)
-                bar.set_postfix_str(f"{added} quadrangles added")
             t0 = time.perf_counter()
             lp = solve_lp(model, keep_basis=True, start_basis=warm)
             timings["restricted_lp"] = timings.get("restricted_lp", 0.0) + time.perf_counter() - t0

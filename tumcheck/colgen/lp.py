@@ -244,11 +244,12 @@ def _solve(
                 }
             )
             if bar is not None:
-                bar.update(1)
                 bar.set_postfix_str(
                     f"bound {history[-1]['master_objective']:.8g}, region "
-                    f"{history[-1]['region_triangles']} triangles, {len(used)} leaks"
+                    f"{history[-1]['region_triangles']} triangles, {len(used)} leaks",
+                    refresh=False,
                 )
+                bar.update(1)  # redraws at most every mininterval (the CLI sets 30 s for a log file)
             if len(used):
                 t0 = time.perf_counter()
                 master.grow(used)

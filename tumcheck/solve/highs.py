@@ -83,7 +83,7 @@ def run_interruptibly(highs, label: str | None = None) -> int | None:
             if spinner is not None and steps % 10 == 0:
                 if seen["iterations"]:
                     spinner.set_postfix_str(f"{seen['iterations']:,} simplex iterations", refresh=False)
-                spinner.refresh()
+                spinner.update(0)  # a redraw, at most every mininterval (the CLI sets 30 s for a log file)
     except KeyboardInterrupt:
         highs.cancelSolve()
         while True:
