@@ -95,7 +95,11 @@ or three lattice steps beyond the square and then stops growing with the box.
 It takes more rounds (61 and 64 against 15), each a warm-started dual simplex
 of a master a few times smaller; no setting measured is fastest everywhere,
 and this one is within 1.33x of the fastest on each benchmark instance
-(``bench/bench_colgen.py --growth-sweep``).  With an area term the extension
+(``bench/bench_colgen.py --growth-sweep``).  What any rule could still gain
+is bounded by an oracle that hands the master its final region before the
+first solve (``bench/probe_region_oracle.py``): one or two rounds then, and
+2.2-2.9x less time on the box and scaled ladders and ``circle:3`` at
+``max_edge_sq`` 9, most of it in the warm re-solves of the growth.  With an area term the extension
 prices those leaks: on the beyond-memory space ``(4, 4, 16)`` at
 ``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,
 ``willmore+area``) the region is about 2,500 triangles after 2 rounds, against
