@@ -99,8 +99,8 @@ and this one is within 1.33x of the fastest on each benchmark instance
 is bounded by an oracle that hands the master its final region before the
 first solve (``bench/probe_region_oracle.py``): one or two rounds then, and
 2.2-2.9x less time on the box and scaled ladders and ``circle:3`` at
-``max_edge_sq`` 9, most of it in the warm re-solves of the growth.  With an area term the extension
-prices those leaks: on the beyond-memory space ``(4, 4, 16)`` at
+``max_edge_sq`` 9, most of it in the warm re-solves of the growth.  With an
+area term the extension prices those leaks: on the beyond-memory space ``(4, 4, 16)`` at
 ``max_edge_sq`` 36 (1.6e9 quadrangles, square ``inward``,
 ``willmore+area``) the region is about 2,500 triangles after 2 rounds, against
 about 190,000 after 41 rounds with ``extension="zero"``.
