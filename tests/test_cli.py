@@ -229,3 +229,11 @@ def test_a_log_file_gets_a_few_redraws_of_column_generations_bar_not_one_per_rou
     rounds = int(run.stdout.split("optimal: ")[1].split(" rounds")[0])
     redraws = run.stderr.replace("\r", "\n").count("row/column generation:")
     assert rounds >= 10 and 1 <= redraws <= 3, (rounds, redraws)
+
+
+@pytest.mark.parametrize("limit", ["0", "-5", "nan"])
+def test_a_time_limit_that_is_not_positive_is_bad_input(capsys, limit):
+    argv = ["solve", "--shape", "2", "2", "1", "--max-edge-sq", "2", "--boundary", "rect:2x2", "--conormal", "up"]
+    assert main([*argv, "--time-limit", limit]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"tumcheck solve: error: --time-limit must be positive, got {float(limit)}"

@@ -171,6 +171,8 @@ def _run_solve(args) -> int:
     if growth and args.method != "colgen":
         option = {"symmetry": "--no-symmetry"}.get(next(iter(growth)), "--" + next(iter(growth)).replace("_", "-"))
         raise InputError(f"{option} steers column generation: use it with --method colgen")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise InputError(f"--time-limit must be positive, got {args.time_limit}")
     if args.flat_depth is not None and args.flat_depth < 0:
         raise InputError(f"--flat-depth {args.flat_depth}: must be 0 or more")
     if args.partners_per_leak is not None and not 1 <= args.partners_per_leak <= MAX_PARTNERS_PER_LEAK:
